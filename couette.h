@@ -106,9 +106,12 @@ COUETTE_DEF const char *couette_strerror(int status);
 
 /* Tolerances. Zero fields mean "default". */
 typedef struct {
-    double rel_tol;    /* target relative accuracy of integrals and roots (1e-15) */
-    int max_iter;      /* Brent iteration cap per root (200) */
-    int max_levels;    /* quadrature step halvings beyond the first rule (6) */
+    double quad_tol;   /* relative accuracy asked of each integral, w.r.t. the integral
+                          of its absolute value (default 1e-14; errors are usually far
+                          smaller, see the README's accuracy table) */
+    double root_tol;   /* relative accuracy of gamma and chi (default 1e-15) */
+    int max_iter;      /* Brent iteration cap per root (default 200) */
+    int max_levels;    /* quadrature step halvings beyond the first rule (default 6) */
 } couette_options;
 
 /* ---- special functions (double precision over the whole real line) ---- */
@@ -1685,8 +1688,10 @@ COUETTE_DEF double couette_dawson(double x)
 static couette_options couette__opts(const couette_options *o)
 {
     couette_options r;
-    r.rel_tol = (o && o->rel_tol > 0) ? o->rel_tol : 1e-15;
-    if (r.rel_tol < 4.0 * DBL_EPSILON) r.rel_tol = 4.0 * DBL_EPSILON;
+    r.quad_tol = (o && o->quad_tol > 0) ? o->quad_tol : 1e-14;
+    if (r.quad_tol < 4.0 * DBL_EPSILON) r.quad_tol = 4.0 * DBL_EPSILON;
+    r.root_tol = (o && o->root_tol > 0) ? o->root_tol : 1e-15;
+    if (r.root_tol < 2.0 * DBL_EPSILON) r.root_tol = 2.0 * DBL_EPSILON;
     r.max_iter = (o && o->max_iter > 0) ? o->max_iter : 200;
     r.max_levels = (o && o->max_levels > 0) ? o->max_levels : 6;
     if (r.max_levels > 10) r.max_levels = 10;
@@ -1722,7 +1727,7 @@ static couette_options couette__opts(const couette_options *o)
    converges like exp(-2 pi d / h) with d ~ 1 for y > 0 and d ~ pi/4 for y < 0
    (the continued kernel grows off the real axis), so h = 0.2 resp. 0.1 reach 1e-16;
    the step is halved from h0 = 0.8 until the estimated error of every integral is
-   below rel_tol times the integral of its absolute value.
+   below quad_tol times the integral of its absolute value.
    Error estimate after each halving, with d_L = |I_L - I_{L-1}| relative to int|f|:
    log err_L ~ (log d_L)^2 / log d_{L-1} (Bailey's rule for double-exponential
    quadrature), never more than d_L; a floor 8 eps int|f| covers roundoff.
@@ -1811,10 +1816,11 @@ static void couette__level(couette__quad *q, int j0, int dj, int n, int L)
     if (m) couette__nodes(q, w, jac, m, L == 0);
 }
 
-COUETTE_DEF int couette_integrals_eval(double y, double z, const couette_options *opt,
-                                       couette_integrals *out)
+/* The quadrature proper; o is already normalized (couette__opts), so that internal
+   callers can ask for max_levels = 0: the level-0 rule alone, ~1e-3 accurate. */
+static int couette__integrals(double y, double z, const couette_options *op, couette_integrals *out)
 {
-    couette_options o = couette__opts(opt);
+    couette_options o = *op;
     couette__quad q;
     double prev[COUETTE__NINT], d_prev[COUETTE__NINT], est[COUETTE__NINT];
     double ws, whi, xi_hi, h = COUETTE__H0, kappa;
@@ -1846,13 +1852,13 @@ COUETTE_DEF int couette_integrals_eval(double y, double z, const couette_options
         n *= 2;
         couette__level(&q, 1, 2, n, L);
         neval += n / 2;
-        converged = 1;
+        converged = L >= lmin;
         for (i = 0; i < COUETTE__NINT; ++i) {
             double I = q.acc[i] * h, d = COUETTE_FABS(I - prev[i]);
             double l1 = q.l1[i] * COUETTE__H0;   /* int |f|, from the level-0 nodes */
-            double floor_ = 8.0 * DBL_EPSILON * l1;
+            double floor_ = 8.0 * DBL_EPSILON * l1, tol = floor_ + o.quad_tol * l1;
             est[i] = d;
-            if (L >= 2 && d_prev[i] > d && d > 0) {
+            if (converged && d > tol && d_prev[i] > d) {
                 /* Bailey's estimate for double-exponential rules:
                    log(err_L) ~ log(d_L)^2 / log(d_{L-1}), logs of errors relative
                    to int|f|; it reduces to err ~ d^2/d_prev for a plain exp(-c/h) */
@@ -1861,7 +1867,7 @@ COUETTE_DEF int couette_integrals_eval(double y, double z, const couette_options
                 if (est[i] > d) est[i] = d;
             }
             if (est[i] < floor_) est[i] = floor_;
-            if (L < lmin || est[i] > floor_ + o.rel_tol * l1) converged = 0;
+            if (est[i] > tol) converged = 0;
             d_prev[i] = d;
             prev[i] = I;
         }
@@ -1881,6 +1887,13 @@ COUETTE_DEF int couette_integrals_eval(double y, double z, const couette_options
     out->GX_err = est[6]; out->GY_err = est[7]; out->Hhat_err = est[8];
     out->neval = neval;
     return converged ? COUETTE_OK : COUETTE_ENOCONVERGE;
+}
+
+COUETTE_DEF int couette_integrals_eval(double y, double z, const couette_options *opt,
+                                       couette_integrals *out)
+{
+    couette_options o = couette__opts(opt);
+    return couette__integrals(y, z, &o, out);
 }
 
 COUETTE_DEF double couette_F(int k, int m, double y, double z)
@@ -2106,7 +2119,7 @@ static int couette__gas_eval(int d, double zeta, double gamma, const couette_opt
     const couette_integrals *I = &g->I;
     double c = 1.0 + zeta;
     g->d = d; g->zeta = zeta; g->c = c; g->gamma = gamma;
-    g->status = couette_integrals_eval(gamma, zeta, o, &g->I);
+    g->status = couette__integrals(gamma, zeta, o, &g->I);
     g->A = 2.0 * I->Fhat[1][0] + d * I->Fhat[0][0];
     g->B = I->Fhat[0][1] + 2.0 * I->Fhat[1][1];
     g->C = 2.0 * I->Fhat[1][2] + I->Fhat[0][2];
@@ -2225,6 +2238,24 @@ static void couette__gas_at_zero(int d, double zeta, couette__gasgam *g)
 /* Solves (III.9) for gamma at a given a. Physical branch: the root connected to
    gamma = 0 at a = a_th, i.e. gamma > 0 for a > a_th and, on the continuation, the
    first root below 0 for a < a_th. */
+/* d(a^2)/d gamma at state g, exact: dF_{0,m}/dgamma = Fhat_{1,m} and
+   dF_{1,m}/dgamma = Fhat_{2,m}, so N' = -(2 Fhat20 + d Fhat10), D' = Fhat12 + 2 Fhat22. */
+static double couette__gas_slope(const couette__gasgam *g)
+{
+    const couette_integrals *I = &g->I;
+    double dN = -(2.0 * I->Fhat2[0] + g->d * I->Fhat[1][0]);
+    double dD = I->Fhat[1][2] + 2.0 * I->Fhat2[2];
+    return (dN * g->D - g->N * dD) / (g->D * g->D);
+}
+
+/* Solves (III.9) for gamma at a given a: f(gamma) = a^2(gamma) - a^2 = 0 on the
+   physical branch, where f increases with gamma (gamma > 0 for a > a_th; for
+   a < a_th the continued branch gamma in (gamma_min, 0)).
+   Newton's method with the exact slope, kept inside the bracket of evaluated signs,
+   gets within ~1e-6 of the root in 1-4 steps from the first-order start; Brent's
+   method then finishes on [x, x + 2dx], which straddles the root, in 2-3 steps.
+   A slope <= 0 on the continued side means the turning point of a^2(gamma) was
+   passed: Brent's minimizer then decides between a root and a < a_min. */
 static int couette__gas_solve(int d, double alpha22, double a, const couette_options *opt,
                               couette__gasgam *out, int *neval)
 {
@@ -2233,67 +2264,78 @@ static int couette__gas_solve(int d, double alpha22, double a, const couette_opt
     couette__gasgam g0s;
     couette_root root;
     double zeta = 0.5 * (1.0 - alpha22), c = 1.0 + zeta, a2 = a * a;
-    double ath2 = 0.5 * d * zeta * c * c, f0, S0, g1;
-    int st;
+    double ath2 = 0.5 * d * zeta * c * c, f0, g1, lo, hi, x, fx = 0, dx = 0, xb, fb;
+    int st, k, finish = 0;
 
     r.d = d; r.zeta = zeta; r.a2 = a2; r.opt = &o;
     r.status = COUETTE_OK; r.neval = 0; r.have_best = 0;
     couette__gas_at_zero(d, zeta, &g0s);
     f0 = ath2 - a2;                                  /* f(0) = a_th^2 - a^2 */
     if (f0 == 0.0) { *out = g0s; *neval = 0; return COUETTE_OK; }
-    /* first order: a^2(gamma) = a_th^2 + gamma [-(A0 + a^2 C0)] c^3/2 + O(gamma^2) */
-    S0 = g0s.A + a2 * g0s.C;                         /* < 0 */
-    g1 = (d * zeta / c - 2.0 * a2 / (c * c * c)) / S0;
-
+    /* first order in gamma: f ~ f0 + gamma slope0 */
+    g1 = -f0 / couette__gas_slope(&g0s);
     if (f0 < 0) {
-        /* a > a_th, gamma > 0. g1 is a lower bound (|S| decreases with gamma).
-           For large gamma, N -> d and D -> J/gamma with J = int e^{-cw} w^2/c(w)^2
-           ~ 1/c + zeta/(2c^2), so gamma ~ a^2 J/d: an upper estimate. */
-        double lo = g1, hi = a2 * (1.0 / c + 0.5 * zeta / (c * c)) / d, flo, fhi;
-        if (!(hi > 1.5 * lo)) hi = 1.5 * lo;
-        flo = couette__gas_f(lo, &r);
-        if (flo != flo) return r.status != COUETTE_OK ? r.status : COUETTE_ENOSOLUTION;
-        while (flo > 0) {                           /* not expected; be safe */
-            hi = lo; lo *= 0.5;
-            flo = couette__gas_f(lo, &r);
-            if (flo != flo || lo < 1e-300) return COUETTE_ENOCONVERGE;
-        }
-        fhi = couette__gas_f(hi, &r);
-        while (fhi < 0) {
-            lo = hi; flo = fhi; hi *= 2.0;
-            if (hi > 1e12) return COUETTE_ENOCONVERGE;
-            fhi = couette__gas_f(hi, &r);
-            if (fhi != fhi) return r.status != COUETTE_OK ? r.status : COUETTE_ENOCONVERGE;
-        }
-        st = couette__brent_core(couette__gas_f, &r, lo, flo, hi, fhi, o.rel_tol * lo, o.max_iter, &root);
+        /* for large gamma, N -> d and D -> J/gamma with J = int e^{-cw} w^2/c(w)^2
+           ~ 1/c + zeta/(2c^2): gamma ~ a^2 J/d */
+        double gu = a2 * (1.0 / c + 0.5 * zeta / (c * c)) / d;
+        lo = 0.0; hi = HUGE_VAL;
+        x = g1 > gu ? g1 : g1 + gu * g1 / (g1 + gu);
     } else {
-        /* continuation, gamma < 0: march down from 0 until f < 0; a local minimum of
-           f before that means a < a_min. */
-        double gp = 0.0, fp = f0, gk = g1, fk;
-        int k;
-        for (k = 0; ; ++k) {
-            fk = couette__gas_f(gk, &r);
-            if (fk != fk) return r.status != COUETTE_OK ? r.status : COUETTE_ENOSOLUTION;
-            if (fk <= 0) break;
-            if (fk >= fp || k > 60) {
-                /* f turned before reaching 0: minimize on [gk, previous] to decide */
-                double gm, fm, lo2 = gk, hi2 = gp;
-                if (couette__brent_min(couette__gas_f, &r, lo2, hi2, o.max_iter, &gm, &fm) != COUETTE_OK || fm > 0)
-                    return COUETTE_ENOSOLUTION;
-                gk = gm; fk = fm;
-                break;
-            }
-            {   /* next point: 1.1 x the secant estimate of the root, with its distance
-                   kept within [0.2, 3] times the last step (step < 0) */
-                double step = gk - gp, dist = fk < fp ? fk * step / (fp - fk) : 3.0 * step;
-                if (dist > 0.2 * step) dist = 0.2 * step;
-                if (dist < 3.0 * step) dist = 3.0 * step;
-                gp = gk; fp = fk; gk += 1.1 * dist;
-            }
+        lo = -HUGE_VAL; hi = 0.0;
+        x = g1;
+    }
+    for (k = 0; k < 100 && !finish; ++k) {
+        double s, xn;
+        fx = couette__gas_f(x, &r);
+        if (fx != fx) {                              /* off the branch (D <= 0) */
+            if (r.status == COUETTE_EDOMAIN) return r.status;
+            if (lo == -HUGE_VAL || hi == HUGE_VAL) return COUETTE_ENOSOLUTION;
+            x = 0.5 * (lo + hi);
+            continue;
         }
-        if (fk == 0) { root.x = gk; root.fx = 0; root.iterations = 0; st = COUETTE_OK; }
-        else st = couette__brent_core(couette__gas_f, &r, gk, fk, gp, fp,
-                                      o.rel_tol * COUETTE_FABS(gp == 0.0 ? gk : gp), o.max_iter, &root);
+        if (fx == 0) break;
+        if (fx < 0) lo = x; else hi = x;
+        s = couette__gas_slope(&r.last);
+        if (!(s > 0)) {
+            double gm, fm;
+            if (f0 < 0 || lo != -HUGE_VAL) return COUETTE_ENOCONVERGE;  /* not expected */
+            /* continued side, all f > 0 so far and the turning point passed */
+            if (couette__brent_min(couette__gas_f, &r, x, hi, o.max_iter, &gm, &fm) != COUETTE_OK || fm > 0)
+                return COUETTE_ENOSOLUTION;
+            lo = gm;
+            x = gm; fx = fm;
+            break;
+        }
+        dx = -fx / s;
+        if (COUETTE_FABS(dx) <= 1e-6 * COUETTE_FABS(x)) finish = 1;
+        xn = x + dx;
+        if (!(xn > lo && xn < hi)) {
+            if (lo != -HUGE_VAL && hi != HUGE_VAL) xn = 0.5 * (lo + hi);
+            else xn = hi == HUGE_VAL ? 2.0 * lo : 2.0 * hi;
+            finish = 0;
+        }
+        if (finish) break;
+        x = xn;
+    }
+    if (fx == 0) {
+        root.x = x; root.fx = 0; root.iterations = 0; st = COUETTE_OK;
+    } else {
+        if (finish) {
+            xb = x + 2.0 * dx;                          /* straddles the root ... */
+            if (!(xb > lo && xb < hi)) xb = fx < 0 ? hi : lo;
+            fb = couette__gas_f(xb, &r);
+            if (fb != fb || (fb < 0) == (fx < 0)) {     /* ... or fall back on the bracket */
+                if (lo == -HUGE_VAL || hi == HUGE_VAL) return COUETTE_ENOCONVERGE;
+                xb = fx < 0 ? hi : lo;
+                fb = couette__gas_f(xb, &r);
+            }
+        } else {
+            if (lo == -HUGE_VAL || hi == HUGE_VAL) return COUETTE_ENOCONVERGE;
+            x = lo; fx = couette__gas_f(lo, &r);
+            xb = hi; fb = couette__gas_f(hi, &r);
+        }
+        st = couette__brent_core(couette__gas_f, &r, x, fx, xb, fb, o.root_tol * COUETTE_FABS(x),
+                                 o.max_iter, &root);
     }
     *neval = r.neval;
     if (st != COUETTE_OK) return st == COUETTE_EDOMAIN ? COUETTE_ENOCONVERGE : st;
@@ -2381,59 +2423,84 @@ COUETTE_DEF int couette_gas_solve(int d, double alpha22, double a, couette_gas *
     return couette_gas_solve_opt(d, alpha22, a, 0, out);
 }
 
-/* Phi as a function of log(chi) for Brent; keeps the state of the best point. */
+/* Phi as a function of x = log(chi) for the root finders, in three grades:
+   ALGEBRAIC drops the gamma terms, which is (A6), exact at gamma = 0; COARSE uses
+   the level-0 quadrature rule alone (h = 0.8, ~13 nodes, Phi to ~1e-3) to locate
+   the root cheaply; FINE is the converged quadrature. The last two points (for a
+   secant slope) and the state of the best fine point are kept. */
+enum { COUETTE__ALGEBRAIC, COUETTE__COARSE, COUETTE__FINE };
 typedef struct {
     const couette_system *s;
-    double gamma, a;
+    double gamma, a, xtol;
     const couette_options *opt;
+    couette_options coarse;
     couette__imp last, best;
-    int have_best, status, neval, algebraic;   /* algebraic: gamma terms dropped (A6) */
+    double x1, f1, x2, f2;           /* last two evaluations */
+    int have_best, status, neval, mode;
 } couette__improot;
 
 static double couette__imp_f(double lchi, void *ctx)
 {
     couette__improot *r = (couette__improot *)ctx;
-    double chi = COUETTE_EXP(lchi);
-    if (r->algebraic) {
+    double chi = COUETTE_EXP(lchi), f;
+    if (r->mode == COUETTE__ALGEBRAIC) {
         couette__imp m;
         couette__imp_params(r->s, 0.0, r->a, chi, &m);
-        return r->s->d * couette__inv_r_minus_1(r->s->mu, chi)           /* (A6) */
-               + r->s->d * m.zt / (1.0 + m.zt) - 2.0 * m.at * m.at / COUETTE_POW(1.0 + m.zt, 3);
+        f = r->s->d * couette__inv_r_minus_1(r->s->mu, chi)           /* (A6) */
+            + r->s->d * m.zt / (1.0 + m.zt) - 2.0 * m.at * m.at / COUETTE_POW(1.0 + m.zt, 3);
     } else {
-        int st = couette__imp_eval(r->s, r->gamma, r->a, chi, r->opt, &r->last);
+        int fine = r->mode == COUETTE__FINE;
+        int st = couette__imp_eval(r->s, r->gamma, r->a, chi, fine ? r->opt : &r->coarse, &r->last);
         r->neval += r->last.g.I.neval;
         if (st == COUETTE_EDOMAIN) { r->status = st; return NAN; }
-        if (st != COUETTE_OK) r->status = st;
-        if (!r->have_best || COUETTE_FABS(r->last.phi) <= COUETTE_FABS(r->best.phi)) {
-            r->best = r->last;
-            r->have_best = 1;
+        f = r->last.phi;
+        if (fine) {
+            if (st != COUETTE_OK) r->status = st;
+            if (!r->have_best || COUETTE_FABS(f) <= COUETTE_FABS(r->best.phi)) {
+                r->best = r->last;
+                r->have_best = 1;
+            }
         }
-        return r->last.phi;
     }
+    r->x2 = r->x1; r->f2 = r->f1;
+    r->x1 = lchi; r->f1 = f;
+    return f;
 }
 
-/* Root of f(log chi) = 0 near x0: Phi increases through its physical root (it tends
-   to 0- as chi -> 0 and is positive for chi -> infinity), so march from x0 with
-   doubling steps in the direction of increasing f until the sign changes, then
-   Brent. */
-static int couette__imp_root(couette__improot *r, double x0, int max_iter, couette_root *root)
+/* Root of f(x = log chi) = 0 near x0. Phi increases through its physical root (it
+   tends to 0- as chi -> 0 and is positive for chi -> infinity), so steps go in the
+   direction of increasing f: the first with slope s0 (an estimate), later ones by
+   secant extrapolation overshooting the predicted root by 20% (safeguarded to
+   [1/4, 4] times the previous step, and doubling when the secant is useless) until
+   the sign changes; Brent's method then works on that bracket. */
+static int couette__imp_root(couette__improot *r, double x0, double s0, int max_iter, couette_root *root)
 {
-    double x = x0, fx = couette__imp_f(x, r), step = 0.25, xp, fp;
+    double x = x0, fx = couette__imp_f(x, r), step, xp, fp;
     int k;
     if (fx != fx) return r->status != COUETTE_OK ? r->status : COUETTE_ENOSOLUTION;
     if (fx == 0) { root->x = x; root->fx = 0; root->iterations = 0; return COUETTE_OK; }
-    if (fx > 0) step = -step;
-    for (k = 0; k < 60; ++k) {
+    step = s0 > 0 ? -1.2 * fx / s0 : (fx > 0 ? -0.25 : 0.25);
+    if ((step > 0) == (fx > 0)) step = fx > 0 ? -0.25 : 0.25;   /* go uphill */
+    if (COUETTE_FABS(step) > 2.0) step = step > 0 ? 2.0 : -2.0;
+    if (COUETTE_FABS(step) < 1e-10) step = step > 0 ? 1e-10 : -1e-10;
+    for (k = 0; k < 80; ++k) {
         xp = x; fp = fx;
         x += step;
-        step *= 2.0;
         if (x < -700.0 || x > 700.0) return COUETTE_ENOSOLUTION;
         fx = couette__imp_f(x, r);
         if (fx != fx) return r->status != COUETTE_OK ? r->status : COUETTE_ENOSOLUTION;
         if ((fx > 0) != (fp > 0) || fx == 0) break;
+        {
+            double sec = (fx - fp) / (x - xp), nstep = -1.2 * fx / sec;
+            if (!(sec != 0) || (nstep > 0) != (step > 0)) nstep = 2.0 * step;
+            if (COUETTE_FABS(nstep) > 4.0 * COUETTE_FABS(step)) nstep = 4.0 * step;
+            if (COUETTE_FABS(nstep) < 0.25 * COUETTE_FABS(step)) nstep = 0.25 * step;
+            step = nstep;
+        }
     }
-    if (k == 60) return COUETTE_ENOSOLUTION;
-    return couette__brent_core(couette__imp_f, r, xp, fp, x, fx, r->opt->rel_tol, max_iter, root);
+    if (k == 80) return COUETTE_ENOSOLUTION;
+    if (fx == 0) { root->x = x; root->fx = 0; root->iterations = k; return COUETTE_OK; }
+    return couette__brent_core(couette__imp_f, r, xp, fp, x, fx, r->xtol, max_iter, root);
 }
 
 static int couette__check_system(const couette_system *s)
@@ -2452,18 +2519,30 @@ static int couette__impurity_finish(const couette_system *s, const couette__gasg
     couette__improot r;
     couette_root root;
     const couette__imp *m;
-    double x0, c, rr, chi, at2, E, A, B, C, D, y, Ghat;
+    double x0, s0, c, rr, chi, at2, E, A, B, C, D, y, Ghat;
     const couette_integrals *I;
     int st, d = s->d;
 
     r.s = s; r.gamma = gas->gamma; r.a = a; r.opt = o;
+    r.coarse = *o; r.coarse.max_levels = 0;
     r.have_best = 0; r.status = COUETTE_OK; r.neval = 0;
-    /* starting point: the simple-shear-flow temperature ratio, root of (A6) */
-    r.algebraic = 1;
-    st = couette__imp_root(&r, 0.0, o->max_iter, &root);
+    r.x1 = r.x2 = r.f1 = r.f2 = 0.0;
+    /* 1. the simple-shear-flow temperature ratio, root of the algebraic (A6) */
+    r.mode = COUETTE__ALGEBRAIC; r.xtol = 1e-6;
+    st = couette__imp_root(&r, 0.0, 0.0, o->max_iter, &root);
     x0 = st == COUETTE_OK ? root.x : 0.0;
-    r.algebraic = 0;
-    st = couette__imp_root(&r, x0, o->max_iter, &root);
+    s0 = (couette__imp_f(x0 + 1e-4, &r) - couette__imp_f(x0 - 1e-4, &r)) / 2e-4;
+    /* 2. the root with the coarse rule, from there, to ~1e-4 */
+    if (gas->gamma != 0.0) {
+        r.mode = COUETTE__COARSE; r.xtol = 1e-4;
+        if (couette__imp_root(&r, x0, s0, o->max_iter, &root) == COUETTE_OK) {
+            x0 = root.x;
+            if (r.x1 != r.x2 && (r.f1 - r.f2) / (r.x1 - r.x2) > 0) s0 = (r.f1 - r.f2) / (r.x1 - r.x2);
+        }
+    }
+    /* 3. the converged root */
+    r.mode = COUETTE__FINE; r.xtol = o->root_tol;
+    st = couette__imp_root(&r, x0, s0, o->max_iter, &root);
     if (st != COUETTE_OK) return st == COUETTE_EDOMAIN ? COUETTE_ENOCONVERGE : st;
     if (!(r.have_best && r.best.chi == COUETTE_EXP(root.x))) {
         couette__imp_eval(s, gas->gamma, a, COUETTE_EXP(root.x), o, &r.best);
@@ -2543,13 +2622,7 @@ static int couette__gas_at_gamma(int d, double alpha22, double gamma, const coue
     if (st == COUETTE_EDOMAIN) return st;
     if (!(g->D > 0) || !(g->N >= 0)) return COUETTE_ENOSOLUTION;
     a2 = g->N / g->D;
-    if (gamma < 0) {
-        const couette_integrals *I = &g->I;
-        /* N' = -(2 F10 + d F00)' = -(2 Fhat20 + d Fhat10); D' = 2 Fhat22 + Fhat12 */
-        double dN = -(2.0 * I->Fhat2[0] + d * I->Fhat[1][0]);
-        double dD = 2.0 * I->Fhat2[2] + I->Fhat[1][2];
-        if (!(dN - a2 * dD > 0)) return COUETTE_ENOSOLUTION;
-    }
+    if (gamma < 0 && !(couette__gas_slope(g) > 0)) return COUETTE_ENOSOLUTION;
     *a = COUETTE_SQRT(a2);
     return st;
 }

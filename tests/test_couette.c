@@ -176,7 +176,7 @@ static void test_integrals(void)
     /* a budget too small to converge is reported, with the best estimate */
     {
         couette_integrals I; memset(&I, 0, sizeof I);
-        couette_options o = {1e-15, 0, 1};
+        couette_options o = {1e-15, 0, 0, 1};
         CHECK(couette_integrals_eval(-0.3, 0.1, &o, &I) == COUETTE_ENOCONVERGE, "max_levels = 1");
         CHECK(I.Fhat_err[0][0] > 0 && I.Fhat[0][0] == I.Fhat[0][0], "estimate returned");
     }
