@@ -107,8 +107,8 @@ COUETTE_DEF const char *couette_strerror(int status);
 /* Tolerances. Zero fields mean "default". */
 typedef struct {
     double quad_tol;   /* relative accuracy asked of each integral, w.r.t. the integral
-                          of its absolute value (default 1e-14; errors are usually far
-                          smaller, see the README's accuracy table) */
+                          of its absolute value (default 5e-14: the error estimate is
+                          conservative, actual errors are ~1e-16, see the README) */
     double root_tol;   /* relative accuracy of gamma and chi (default 1e-15) */
     int max_iter;      /* Brent iteration cap per root (default 200) */
     int max_levels;    /* quadrature step halvings beyond the first rule (default 6) */
@@ -1688,7 +1688,7 @@ COUETTE_DEF double couette_dawson(double x)
 static couette_options couette__opts(const couette_options *o)
 {
     couette_options r;
-    r.quad_tol = (o && o->quad_tol > 0) ? o->quad_tol : 1e-14;
+    r.quad_tol = (o && o->quad_tol > 0) ? o->quad_tol : 5e-14;
     if (r.quad_tol < 4.0 * DBL_EPSILON) r.quad_tol = 4.0 * DBL_EPSILON;
     r.root_tol = (o && o->root_tol > 0) ? o->root_tol : 1e-15;
     if (r.root_tol < 2.0 * DBL_EPSILON) r.root_tol = 2.0 * DBL_EPSILON;
@@ -1752,6 +1752,7 @@ static void couette__nodes(couette__quad *q, const double *w, const double *jac,
 {
     double em[COUETTE__BATCH], ex[COUETTE__BATCH], cc[COUETTE__BATCH], u[COUETTE__BATCH];
     double e1[COUETTE__BATCH], e2[COUETTE__BATCH], kx[COUETTE__BATCH], ky[COUETTE__BATCH];
+    double A[4][COUETTE__BATCH], gx[COUETTE__BATCH], gy[COUETTE__BATCH], w2[COUETTE__BATCH];
     double z = q->z, hz = 0.5 * z, m2z = z > 0 ? -2.0 / z : 0.0, two_y = 2.0 * q->y;
     int i, k;
     for (i = 0; i < n; ++i) {
@@ -1772,20 +1773,38 @@ static void couette__nodes(couette__quad *q, const double *w, const double *jac,
         else
             couette__kxy_mid(u[i] > 0, q->rs / em[i], &kx[i], &ky[i]);
     }
+    /* integrand bases (times dw/dxi) of the five families, then the moments w^m */
     for (i = 0; i < n; ++i) {
-        double v[COUETTE__NINT], b = -e1[i] * cc[i], wi = w[i], w2 = wi * wi;
-        double a0 = b * (kx[i] + u[i] * ky[i]);   /* Fhat_0: K0/y = -c^2 (KX + u KY) */
-        double a1 = b * kx[i];                    /* Fhat_1: K1/y = -c^2 KX */
-        double a2 = -0.5 * b * (kx[i] - 2.0 * ky[i]); /* Fhat_2: K2/y = c^2 (KX - 2 KY)/2 */
-        double a3 = e1[i] * (kx[i] + u[i] * ky[i]);   /* Q: 1 + K0 + 2K1 = KX + u KY */
-        v[0] = a0; v[1] = a0 * wi; v[2] = a0 * w2;
-        v[3] = a1; v[4] = a1 * wi; v[5] = a1 * w2;
-        v[6] = e2[i] * kx[i]; v[7] = e2[i] * ky[i]; v[8] = e2[i] * w2 * ky[i];
-        v[9] = a2; v[10] = a2 * wi; v[11] = a2 * w2;
-        v[12] = a3; v[13] = a3 * wi; v[14] = a3 * w2;
-        for (k = 0; k < COUETTE__NINT; ++k) q->acc[k] += v[k];
-        if (with_l1)
-            for (k = 0; k < COUETTE__NINT; ++k) q->l1[k] += COUETTE_FABS(v[k]);
+        double b = -e1[i] * cc[i], ku = kx[i] + u[i] * ky[i];
+        A[0][i] = b * ku;                        /* Fhat_0: K0/y = -c^2 (KX + u KY) */
+        A[1][i] = b * kx[i];                     /* Fhat_1: K1/y = -c^2 KX */
+        A[2][i] = -0.5 * b * (kx[i] - 2.0 * ky[i]); /* Fhat_2: K2/y = c^2 (KX - 2 KY)/2 */
+        A[3][i] = e1[i] * ku;                    /* Q: 1 + K0 + 2K1 = KX + u KY */
+        gx[i] = e2[i] * kx[i];
+        gy[i] = e2[i] * ky[i];
+        w2[i] = w[i] * w[i];
+    }
+    for (k = 0; k < 4; ++k) {                    /* acc index of family k, moment m */
+        static const int slot[4] = {0, 3, 9, 12};
+        const double *a = A[k];
+        double s0 = 0, s1 = 0, s2 = 0;
+        for (i = 0; i < n; ++i) { s0 += a[i]; s1 += a[i] * w[i]; s2 += a[i] * w2[i]; }
+        q->acc[slot[k]] += s0; q->acc[slot[k] + 1] += s1; q->acc[slot[k] + 2] += s2;
+        if (with_l1) {
+            s0 = s1 = s2 = 0;
+            for (i = 0; i < n; ++i) { double t = COUETTE_FABS(a[i]); s0 += t; s1 += t * w[i]; s2 += t * w2[i]; }
+            q->l1[slot[k]] += s0; q->l1[slot[k] + 1] += s1; q->l1[slot[k] + 2] += s2;
+        }
+    }
+    {
+        double s6 = 0, s7 = 0, s8 = 0;
+        for (i = 0; i < n; ++i) { s6 += gx[i]; s7 += gy[i]; s8 += gy[i] * w2[i]; }
+        q->acc[6] += s6; q->acc[7] += s7; q->acc[8] += s8;
+        if (with_l1) {
+            s6 = s7 = s8 = 0;
+            for (i = 0; i < n; ++i) { s6 += COUETTE_FABS(gx[i]); s7 += COUETTE_FABS(gy[i]); s8 += COUETTE_FABS(gy[i]) * w2[i]; }
+            q->l1[6] += s6; q->l1[7] += s7; q->l1[8] += s8;
+        }
     }
 }
 
@@ -2182,9 +2201,10 @@ COUETTE_DEF double couette_a_threshold(int d, double alpha22)
    evaluated state is kept (Brent's final point is always an evaluated point, so the
    solution is usually reused without another quadrature). */
 typedef struct {
-    int d;
+    int d, coarse;                 /* coarse: level-0 rule only (for far-off Newton steps) */
     double zeta, a2;
     const couette_options *opt;
+    couette_options opt_coarse;
     couette__gasgam last, best;
     int status, neval, have_best;
 } couette__gasroot;
@@ -2192,13 +2212,14 @@ typedef struct {
 static double couette__gas_f(double gamma, void *ctx)
 {
     couette__gasroot *r = (couette__gasroot *)ctx;
-    int st = couette__gas_eval(r->d, r->zeta, gamma, r->opt, &r->last);
+    int st = couette__gas_eval(r->d, r->zeta, gamma, r->coarse ? &r->opt_coarse : r->opt, &r->last);
     double f;
     r->neval += r->last.I.neval;
     if (st == COUETTE_EDOMAIN) { r->status = st; return NAN; }
-    if (st != COUETTE_OK) r->status = st;
     if (!(r->last.D > 0)) return NAN;      /* off the physical branch (D > 0 there) */
     f = r->last.N / r->last.D - r->a2;
+    if (r->coarse) return f;
+    if (st != COUETTE_OK) r->status = st;
     if (!r->have_best || COUETTE_FABS(f) <= COUETTE_FABS(r->best.N / r->best.D - r->a2)) {
         r->best = r->last;
         r->have_best = 1;
@@ -2268,7 +2289,8 @@ static int couette__gas_solve(int d, double alpha22, double a, const couette_opt
     int st, k, finish = 0;
 
     r.d = d; r.zeta = zeta; r.a2 = a2; r.opt = &o;
-    r.status = COUETTE_OK; r.neval = 0; r.have_best = 0;
+    r.opt_coarse = o; r.opt_coarse.max_levels = 0;
+    r.status = COUETTE_OK; r.neval = 0; r.have_best = 0; r.coarse = 1;
     couette__gas_at_zero(d, zeta, &g0s);
     f0 = ath2 - a2;                                  /* f(0) = a_th^2 - a^2 */
     if (f0 == 0.0) { *out = g0s; *neval = 0; return COUETTE_OK; }
@@ -2289,26 +2311,44 @@ static int couette__gas_solve(int d, double alpha22, double a, const couette_opt
         fx = couette__gas_f(x, &r);
         if (fx != fx) {                              /* off the branch (D <= 0) */
             if (r.status == COUETTE_EDOMAIN) return r.status;
+            if (r.coarse) { r.coarse = 0; --k; continue; }
             if (lo == -HUGE_VAL || hi == HUGE_VAL) return COUETTE_ENOSOLUTION;
             x = 0.5 * (lo + hi);
             continue;
         }
-        if (fx == 0) break;
-        if (fx < 0) lo = x; else hi = x;
+        if (fx == 0 && !r.coarse) break;
         s = couette__gas_slope(&r.last);
+        if (r.coarse) {
+            /* Newton steps far from the root use the level-0 rule (~13 nodes); once
+               a step is below 1e-3 relative, the converged one takes over */
+            dx = fx != 0 && s > 0 ? -fx / s : 0.0;
+            if (!(s > 0) || COUETTE_FABS(dx) <= 1e-3 * COUETTE_FABS(x)) {
+                r.coarse = 0;
+                --k;
+                continue;                              /* redo this point, converged */
+            }
+            xn = x + dx;
+            if (f0 > 0 && xn < 2.0 * x) xn = 2.0 * x;
+            if (!(xn > lo && xn < hi)) { r.coarse = 0; --k; continue; }
+            x = xn;
+            continue;
+        }
         if (!(s > 0)) {
             double gm, fm;
-            if (f0 < 0 || lo != -HUGE_VAL) return COUETTE_ENOCONVERGE;  /* not expected */
-            /* continued side, all f > 0 so far and the turning point passed */
+            if (f0 < 0 || fx < 0 || lo != -HUGE_VAL) return COUETTE_ENOCONVERGE;  /* not expected */
+            /* continued side, f > 0 everywhere so far, and the turning point of
+               a^2(gamma) lies between x and hi (the last point with a positive slope) */
             if (couette__brent_min(couette__gas_f, &r, x, hi, o.max_iter, &gm, &fm) != COUETTE_OK || fm > 0)
                 return COUETTE_ENOSOLUTION;
             lo = gm;
             x = gm; fx = fm;
             break;
         }
+        if (fx < 0) lo = x; else hi = x;
         dx = -fx / s;
         if (COUETTE_FABS(dx) <= 1e-6 * COUETTE_FABS(x)) finish = 1;
         xn = x + dx;
+        if (f0 > 0 && xn < 2.0 * x) xn = 2.0 * x;     /* the continued branch is short */
         if (!(xn > lo && xn < hi)) {
             if (lo != -HUGE_VAL && hi != HUGE_VAL) xn = 0.5 * (lo + hi);
             else xn = hi == HUGE_VAL ? 2.0 * lo : 2.0 * hi;
@@ -2436,6 +2476,7 @@ typedef struct {
     couette_options coarse;
     couette__imp last, best;
     double x1, f1, x2, f2;           /* last two evaluations */
+    double overshoot;                /* first step: overshoot x the slope prediction */
     int have_best, status, neval, mode;
 } couette__improot;
 
@@ -2469,7 +2510,8 @@ static double couette__imp_f(double lchi, void *ctx)
 
 /* Root of f(x = log chi) = 0 near x0. Phi increases through its physical root (it
    tends to 0- as chi -> 0 and is positive for chi -> infinity), so steps go in the
-   direction of increasing f: the first with slope s0 (an estimate), later ones by
+   direction of increasing f: the first with slope s0 (an estimate, overshooting the
+   predicted root by r->overshoot), later ones by
    secant extrapolation overshooting the predicted root by 20% (safeguarded to
    [1/4, 4] times the previous step, and doubling when the secant is useless) until
    the sign changes; Brent's method then works on that bracket. */
@@ -2479,7 +2521,7 @@ static int couette__imp_root(couette__improot *r, double x0, double s0, int max_
     int k;
     if (fx != fx) return r->status != COUETTE_OK ? r->status : COUETTE_ENOSOLUTION;
     if (fx == 0) { root->x = x; root->fx = 0; root->iterations = 0; return COUETTE_OK; }
-    step = s0 > 0 ? -1.2 * fx / s0 : (fx > 0 ? -0.25 : 0.25);
+    step = s0 > 0 ? -r->overshoot * fx / s0 : (fx > 0 ? -0.25 : 0.25);
     if ((step > 0) == (fx > 0)) step = fx > 0 ? -0.25 : 0.25;   /* go uphill */
     if (COUETTE_FABS(step) > 2.0) step = step > 0 ? 2.0 : -2.0;
     if (COUETTE_FABS(step) < 1e-10) step = step > 0 ? 1e-10 : -1e-10;
@@ -2528,7 +2570,7 @@ static int couette__impurity_finish(const couette_system *s, const couette__gasg
     r.have_best = 0; r.status = COUETTE_OK; r.neval = 0;
     r.x1 = r.x2 = r.f1 = r.f2 = 0.0;
     /* 1. the simple-shear-flow temperature ratio, root of the algebraic (A6) */
-    r.mode = COUETTE__ALGEBRAIC; r.xtol = 1e-6;
+    r.mode = COUETTE__ALGEBRAIC; r.xtol = 1e-6; r.overshoot = 1.2;
     st = couette__imp_root(&r, 0.0, 0.0, o->max_iter, &root);
     x0 = st == COUETTE_OK ? root.x : 0.0;
     s0 = (couette__imp_f(x0 + 1e-4, &r) - couette__imp_f(x0 - 1e-4, &r)) / 2e-4;
@@ -2540,8 +2582,9 @@ static int couette__impurity_finish(const couette_system *s, const couette__gasg
             if (r.x1 != r.x2 && (r.f1 - r.f2) / (r.x1 - r.x2) > 0) s0 = (r.f1 - r.f2) / (r.x1 - r.x2);
         }
     }
-    /* 3. the converged root */
-    r.mode = COUETTE__FINE; r.xtol = o->root_tol;
+    /* 3. the converged root: the coarse slope is good to ~1e-3, so a 5% overshoot
+       brackets the root and leaves it close to the new point */
+    r.mode = COUETTE__FINE; r.xtol = o->root_tol; r.overshoot = 1.05;
     st = couette__imp_root(&r, x0, s0, o->max_iter, &root);
     if (st != COUETTE_OK) return st == COUETTE_EDOMAIN ? COUETTE_ENOCONVERGE : st;
     if (!(r.have_best && r.best.chi == COUETTE_EXP(root.x))) {

@@ -1,0 +1,79 @@
+/* make bench: throughput of couette.h (and, from issue 3 on, of couette_dsmc.h).
+   Times are the best of several repetitions (CLOCK_MONOTONIC), one core. */
+#define _POSIX_C_SOURCE 199309L
+#define COUETTE_IMPLEMENTATION
+#include "../couette.h"
+#include "bench_baseline.h"
+#include <stdio.h>
+#include <time.h>
+
+static double now(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return t.tv_sec + 1e-9 * t.tv_nsec;
+}
+
+static volatile double sink;
+
+/* best time of `reps` runs of fn, per call of the inner loop (n calls) */
+#define BEST_OF(reps, n, body, out)                                  \
+    do {                                                             \
+        int r_, i_;                                                  \
+        double best_ = 1e300;                                        \
+        for (r_ = 0; r_ < (reps); ++r_) {                            \
+            double t0_ = now();                                      \
+            for (i_ = 0; i_ < (n); ++i_) { body; }                   \
+            t0_ = now() - t0_;                                       \
+            if (t0_ < best_) best_ = t0_;                            \
+        }                                                            \
+        (out) = best_ / (n);                                         \
+    } while (0)
+
+int main(void)
+{
+    const couette_system sys = {3, 0.9, 0.9, 2.0, 1.0};
+    double t, acc = 0;
+    long nodes = 0;
+    int n;
+
+    printf("couette.h %s benchmarks (one core; best of 5)\n\n", COUETTE_VERSION_STRING);
+
+    BEST_OF(5, 20000, { couette_integrals I; couette_integrals_eval(0.2 + 1e-5 * i_, 0.05, 0, &I); acc += I.F[0][0]; nodes += I.neval; }, t);
+    printf("  all 15 integrals at one (y, z), y > 0   %8.2f us   (%ld nodes)\n", 1e6 * t, nodes / 100000);
+    nodes = 0;
+    BEST_OF(5, 20000, { couette_integrals I; couette_integrals_eval(-0.01 - 1e-7 * i_, 0.05, 0, &I); acc += I.F[0][0]; nodes += I.neval; }, t);
+    printf("  all 15 integrals at one (y, z), y < 0   %8.2f us   (%ld nodes)\n", 1e6 * t, nodes / 100000);
+
+    n = 2000;
+    BEST_OF(5, n, { couette_gas g; couette_gas_solve(3, 0.9, 0.3 + 9.7 * i_ / n, &g); acc += g.gamma; }, t);
+    printf("  gas point (gamma(a) and all outputs)    %8.2f us   a in [0.3, 10], alpha22 = 0.9\n", 1e6 * t);
+    BEST_OF(5, n, { couette_gas g; couette_gas_solve(3, 0.8, 0.25 + 0.17 * i_ / n, &g); acc += g.gamma; }, t);
+    printf("  gas point, continued branch             %8.2f us   a in [0.25, 0.42], alpha22 = 0.8\n", 1e6 * t);
+    BEST_OF(5, n, { couette_impurity m; couette_impurity_solve(&sys, 0.3 + 9.7 * i_ / n, &m); acc += m.chi; }, t);
+    printf("  full impurity point                     %8.2f us   a in [0.3, 10], mu = 2\n", 1e6 * t);
+    {
+        double t200;
+        BEST_OF(3, 1, {
+            int k;
+            for (k = 0; k < 200; ++k) { couette_impurity m; couette_impurity_solve(&sys, 0.3 + 9.7 * k / 199.0, &m); acc += m.eta1; }
+        }, t200);
+        printf("  200-point impurity curve                %8.2f ms\n", 1e3 * t200);
+    }
+    {
+        /* the general-purpose approach at the same point */
+        double g = 0, chi = 0, eta1 = 0, tb, tc;
+        int ne = 0;
+        couette_impurity m;
+        couette_impurity_solve(&sys, 1.0, &m);
+        BEST_OF(3, 1, { bl_impurity_point(3, 0.9, 0.9, 2.0, 1.0, 1.0, 1e-10, &g, &chi, &eta1, &ne); }, tb);
+        BEST_OF(5, 200, { couette_impurity m2; couette_impurity_solve(&sys, 1.0, &m2); acc += m2.chi; }, tc);
+        printf("\n  general-purpose baseline (QAGIU-style GK15, epsrel 1e-10, printed kernels, Brent),\n"
+               "  one impurity point at a = 1:            %8.1f us   (%d integrand calls)\n", 1e6 * tb, ne);
+        printf("  couette.h at the same point:            %8.2f us   -> %.0fx faster\n", 1e6 * tc, tb / tc);
+        printf("  accuracy there: baseline chi %.3g, eta1 %.3g relative to couette.h\n",
+               fabs(chi / m.chi - 1), fabs(eta1 / m.eta1 - 1));
+    }
+    sink = acc;
+    return 0;
+}
