@@ -77,7 +77,11 @@
 
 #ifndef COUETTE_DEF
 #ifdef COUETTE_STATIC
+#if defined(__GNUC__) || defined(__clang__)
+#define COUETTE_DEF static __attribute__((unused))  /* no -Wunused-function noise */
+#else
 #define COUETTE_DEF static
+#endif
 #else
 #define COUETTE_DEF extern
 #endif
@@ -1625,7 +1629,7 @@ static void couette__kxy(double u, double *kx, double *ky)
 static double couette__E_asym(double u)
 {
     double kx, ky;
-    couette__estrin2(couette__kasym[0], couette__kasym[1], 64.0 * u, &kx, &ky);
+    couette__kxy(u, &kx, &ky);
     return 1.0 - 0.5 * u * (kx + u * ky);
 }
 

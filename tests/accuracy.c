@@ -1,7 +1,8 @@
 /* Accuracy report: the largest errors of couette.h against the independent mpmath
    reference (tests/reference_data.h), per quantity. `make accuracy` prints the
-   table quoted in the README. Relative errors, except that for |reference| < 1e-2
-   the error is taken relative to 1e-2 (values near zero are judged absolutely). */
+   table quoted in the README. Relative errors, except that values below 1e-2 in
+   magnitude are judged relative to 1e-2 (for the integrals: to 1e-2 of the largest
+   of the six F's at that point), i.e. absolutely near zero. */
 #define COUETTE_IMPLEMENTATION
 #include "../couette.h"
 #include "reference_data.h"
@@ -43,15 +44,22 @@ int main(void)
         row("erfcx(x), relative", e1, NELEM(ref_special));
         row("Dawson D(x), relative", e2, NELEM(ref_special));
     }
-    {
-        double e = 0;
+    {   /* KX, KY are O(1) and cross zero for |u| < 4: absolute error there; for
+           |u| >= 4 they vanish like |u|^{-3/2}, |u|^{-2}: relative error */
+        double ea = 0, er = 0;
         for (i = 0; i < NELEM(ref_kernel); ++i) {
-            double kx, ky;
-            couette__kxy(ref_kernel[i].u, &kx, &ky);
-            if (err(kx, ref_kernel[i].kx) > e) e = err(kx, ref_kernel[i].kx);
-            if (err(ky, ref_kernel[i].ky) > e) e = err(ky, ref_kernel[i].ky);
+            double kx, ky, u = ref_kernel[i].u;
+            couette__kxy(u, &kx, &ky);
+            if (fabs(u) < 4) {
+                if (fabs(kx - ref_kernel[i].kx) > ea) ea = fabs(kx - ref_kernel[i].kx);
+                if (fabs(ky - ref_kernel[i].ky) > ea) ea = fabs(ky - ref_kernel[i].ky);
+            } else {
+                if (fabs(kx / ref_kernel[i].kx - 1) > er) er = fabs(kx / ref_kernel[i].kx - 1);
+                if (fabs(ky / ref_kernel[i].ky - 1) > er) er = fabs(ky / ref_kernel[i].ky - 1);
+            }
         }
-        row("kernels KX, KY (both sides of every switch)", e, NELEM(ref_kernel));
+        row("kernels KX, KY, |u| < 4 (absolute; O(1))", ea, NELEM(ref_kernel));
+        row("kernels KX, KY, |u| >= 4 (relative)", er, NELEM(ref_kernel));
     }
     {
         double ef = 0, eg = 0;
@@ -129,6 +137,18 @@ int main(void)
             }
         }
         row("a = a_th (1 +- 1e-9) vs (A6)-(A10)", e, 3 * NELEM(ref_threshold));
+        e = 0;
+        for (i = 0; i < NELEM(ref_threshold); ++i) {
+            const struct ref_threshold *r = &ref_threshold[i];
+            couette_system s;
+            couette_impurity mm;
+            s.d = r->d; s.alpha22 = r->a22; s.alpha12 = r->a12; s.mu = r->mu; s.omega = r->omega;
+            if (couette_impurity_solve_opt(&s, r->a_th, &o, &mm) != COUETTE_OK) { e = 1; continue; }
+#define E_(f) if (err(mm.f, r->f) > e) e = err(mm.f, r->f)
+            E_(chi); E_(eta1); E_(N1); E_(lambda1); E_(phi1);
+#undef E_
+        }
+        row("a = a_th exactly vs (A6)-(A10)", e, NELEM(ref_threshold));
     }
     {
         double e = 0;

@@ -173,6 +173,22 @@ static void test_integrals(void)
         CHECK(couette_F(0, 3, 1, 0.1) != couette_F(0, 3, 1, 0.1), "bad m gives NaN");
         CHECK(couette_Ghat(4, 1, 0.1) != couette_Ghat(4, 1, 0.1), "bad d gives NaN");
     }
+    /* nodes beyond the precomputed table (y = 1e20 reaches xi ~ 30) and levels beyond
+       4 (a tolerance at the roundoff floor) are computed on the fly: same results */
+    {
+        couette_integrals a, b;
+        couette_options strict = {4 * DBL_EPSILON, 0, 0, 8};
+        int st = couette_integrals_eval(1e20, 0.05, 0, &a);
+        /* F00 + 1/(1+z) ~ sqrt(pi/2y) log(2y)/2 and Q0 ~ sqrt(pi/2y) as y -> infinity */
+        CHECK(st == COUETTE_OK && near(a.F[0][0], -1 / 1.05, 1e-8, 0) && a.Q[0] > 0 && a.Q[0] < 2e-10,
+              "y = 1e20: F00 = %.17g (-> -1/(1+z)), Pyy-like Q0 = %g", a.F[0][0], a.Q[0]);
+        for (i = 0; i < NELEM(ref_integrals); i += 7) {
+            const struct ref_integrals *r = &ref_integrals[i];
+            couette_integrals_eval(r->y, r->z, &strict, &b);
+            CHECK(near(b.Fhat[0][1], r->Fhat[0][1], 1e-14, 1e-15) && near(b.Hhat, r->Hhat, 1e-14, 1e-15),
+                  "strict tolerance (levels > 4) at y=%g z=%g: %d nodes", r->y, r->z, b.neval);
+        }
+    }
     /* a budget too small to converge is reported, with the best estimate */
     {
         couette_integrals I; memset(&I, 0, sizeof I);

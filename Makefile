@@ -1,0 +1,62 @@
+# couette: make | make test | make bench | make demo      (see README.md)
+CC      ?= cc
+CFLAGS  ?= -O2
+LDLIBS  := -lm
+WARN    := -Wall -Wextra -Werror -pedantic
+SAN     := -O1 -g -fno-omit-frame-pointer -fsanitize=address,undefined -fno-sanitize-recover=all
+B       := build
+
+HDR     := couette.h
+TESTHDR := tests/reference_data.h
+
+.PHONY: all test bench demo accuracy tables reference clean
+
+all: $(B)/coefficients
+
+$(B):
+	mkdir -p $(B)
+
+$(B)/coefficients: examples/coefficients.c $(HDR) | $(B)
+	$(CC) $(CFLAGS) -std=c99 $(WARN) -o $@ $< $(LDLIBS)
+
+# ---- tests: C99 and C11 with warnings as errors, ASan+UBSan, link tests ----
+TESTS := $(B)/test_c99 $(B)/test_c11 $(B)/test_sanitize $(B)/test_link $(B)/test_static
+
+$(B)/test_c99: tests/test_couette.c $(HDR) $(TESTHDR) | $(B)
+	$(CC) $(CFLAGS) -std=c99 $(WARN) -o $@ $< $(LDLIBS)
+$(B)/test_c11: tests/test_couette.c $(HDR) $(TESTHDR) | $(B)
+	$(CC) $(CFLAGS) -std=c11 $(WARN) -o $@ $< $(LDLIBS)
+$(B)/test_sanitize: tests/test_couette.c $(HDR) $(TESTHDR) | $(B)
+	$(CC) $(SAN) -std=c99 $(WARN) -o $@ $< $(LDLIBS)
+$(B)/test_link: tests/link_a.c tests/link_b.c $(HDR) | $(B)
+	$(CC) $(CFLAGS) -std=c99 $(WARN) -o $@ tests/link_a.c tests/link_b.c $(LDLIBS)
+$(B)/test_static: tests/static_a.c tests/static_b.c $(HDR) | $(B)
+	$(CC) $(CFLAGS) -std=c99 $(WARN) -o $@ tests/static_a.c tests/static_b.c $(LDLIBS)
+
+test: $(TESTS)
+	@sh tests/run_all.sh $(TESTS)
+
+# ---- benchmarks and reports ----
+$(B)/bench: tests/bench.c tests/bench_baseline.h $(HDR) | $(B)
+	$(CC) -O2 -std=c99 -Wall -Wextra -o $@ $< $(LDLIBS)
+bench: $(B)/bench
+	@$(B)/bench
+
+$(B)/accuracy: tests/accuracy.c $(HDR) $(TESTHDR) | $(B)
+	$(CC) -O2 -std=c99 $(WARN) -o $@ $< $(LDLIBS)
+accuracy: $(B)/accuracy
+	@$(B)/accuracy
+
+# theory part of the demo (the DSMC comparison is added with couette_dsmc.h)
+demo: $(B)/coefficients
+	@echo "Hydrodynamic solution for the paper's Fig. 3 system (alpha = 0.9, mu = 2, omega = 1, d = 3):"
+	@$(B)/coefficients --d 3 --alpha22 0.9 --mu 2 --omega 1 --info --a 0.2,0.2875543426902122,0.5,1,2,4 | cut -f1,3-10
+
+# ---- regeneration (needs python3 with mpmath; not needed to build or test) ----
+tables:
+	python3 tests/gen_tables.py
+reference:
+	python3 tests/gen_reference.py > tests/reference_data.h
+
+clean:
+	rm -rf $(B)
