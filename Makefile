@@ -7,11 +7,12 @@ SAN     := -O1 -g -fno-omit-frame-pointer -fsanitize=address,undefined -fno-sani
 B       := build
 
 HDR     := couette.h
+DHDR    := couette_dsmc.h
 TESTHDR := tests/reference_data.h
 
 .PHONY: all test bench demo accuracy tables reference clean
 
-all: $(B)/coefficients
+all: $(B)/coefficients $(B)/couette-sim
 
 $(B):
 	mkdir -p $(B)
@@ -19,8 +20,12 @@ $(B):
 $(B)/coefficients: examples/coefficients.c $(HDR) | $(B)
 	$(CC) $(CFLAGS) -std=c99 $(WARN) -o $@ $< $(LDLIBS)
 
+$(B)/couette-sim: examples/simulate.c $(HDR) $(DHDR) | $(B)
+	$(CC) $(CFLAGS) -std=c99 $(WARN) -o $@ $< $(LDLIBS)
+
 # ---- tests: C99 and C11 with warnings as errors, ASan+UBSan, link tests ----
-TESTS := $(B)/test_c99 $(B)/test_c11 $(B)/test_sanitize $(B)/test_link $(B)/test_static
+TESTS := $(B)/test_c99 $(B)/test_c11 $(B)/test_sanitize $(B)/test_link $(B)/test_static \
+         $(B)/test_dsmc $(B)/test_dsmc_c11_quick $(B)/test_dsmc_sanitize_quick tests/test_cli.sh
 
 $(B)/test_c99: tests/test_couette.c $(HDR) $(TESTHDR) | $(B)
 	$(CC) $(CFLAGS) -std=c99 $(WARN) -o $@ $< $(LDLIBS)
@@ -33,7 +38,19 @@ $(B)/test_link: tests/link_a.c tests/link_b.c $(HDR) | $(B)
 $(B)/test_static: tests/static_a.c tests/static_b.c $(HDR) | $(B)
 	$(CC) $(CFLAGS) -std=c99 $(WARN) -o $@ tests/static_a.c tests/static_b.c $(LDLIBS)
 
-test: $(TESTS)
+# the DSMC physics runs take a minute; the C11 and sanitizer builds run them smaller
+$(B)/test_dsmc: tests/test_dsmc.c $(HDR) $(DHDR) | $(B)
+	$(CC) $(CFLAGS) -std=c99 $(WARN) -o $@ $< $(LDLIBS)
+$(B)/test_dsmc_c11: tests/test_dsmc.c $(HDR) $(DHDR) | $(B)
+	$(CC) $(CFLAGS) -std=c11 $(WARN) -o $@ $< $(LDLIBS)
+$(B)/test_dsmc_sanitize: tests/test_dsmc.c $(HDR) $(DHDR) | $(B)
+	$(CC) $(SAN) -O2 -std=c99 $(WARN) -o $@ $< $(LDLIBS)
+$(B)/test_dsmc_c11_quick: $(B)/test_dsmc_c11
+	printf '#!/bin/sh\nexec %s quick\n' "$$(pwd)/$<" > $@ && chmod +x $@
+$(B)/test_dsmc_sanitize_quick: $(B)/test_dsmc_sanitize
+	printf '#!/bin/sh\nexec %s quick\n' "$$(pwd)/$<" > $@ && chmod +x $@
+
+test: $(TESTS) $(B)/couette-sim
 	@sh tests/run_all.sh $(TESTS)
 
 # ---- benchmarks and reports ----

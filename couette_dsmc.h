@@ -1,0 +1,1209 @@
+/* couette_dsmc.h -- DSMC of a granular gas and an impurity in planar Couette flow,
+   with the bulk measurement that turns particles into the paper's coefficients.
+                                                                MIT License, see end.
+
+   Reference: F. Vega Reyes, V. Garzo, A. Santos, "Impurity in a granular gas under
+   nonlinear Couette flow", Sec. IV (the paper). Equation labels as in couette.h.
+
+   USAGE
+     stb style. In exactly ONE C file:
+         #define COUETTE_DSMC_IMPLEMENTATION
+         #include "couette_dsmc.h"
+     (COUETTE_DSMC_STATIC for private copies). C99 + libm. No globals, no printing, no
+     allocation: the caller owns the memory.
+
+         couette_dsmc_config c;
+         couette_dsmc_config_default(&c);           the paper's Fig. 3 system
+         c.N2 = c.N1 = 100000; c.t_transient = 50; c.t_average = 200;
+         size_t bytes = couette_dsmc_memory_size(&c);
+         couette_dsmc *sim;
+         void *mem = malloc(bytes);
+         if (couette_dsmc_init(mem, bytes, &c, NULL, NULL, &sim) != COUETTE_DSMC_OK) ...
+         while (couette_dsmc_advance(sim, 1000) > 0) ;   advance in chunks
+         couette_dsmc_bulk b;
+         couette_dsmc_measure(sim, 0.5, &b);             b.chi.value, b.chi.err, ...
+
+   UNITS (as in the paper): lengths in the mean free path l-bar, times in tau-bar =
+   l-bar/v0, velocities in v0 = sqrt(2 T_w/m2), m2 = 1, densities in the mean density
+   of each species. l-bar is defined so that nu2 = 1/tau-bar at the mean density and
+   T = T_w, which for d = 3 is the paper's l-bar = 3/(4(1+alpha22)) / (sqrt(2 pi)
+   n2-bar sigma2^2). Output profiles give T in units of T_w, P and q in n_i-bar T_w
+   (and v0).
+
+   THE MODEL (Sec. II, IV): the kinetic equations (MC1) for the gas (2) and the impurity
+   (1), which collides with the gas only (tracer limit). Each step of length dt:
+     * fields: in each of M layers of width dy = L/M and for each species, n_i, u_i
+       and T~_i (10.1) from its particles (T~ with the unbiased 1/(N-1));
+     * relaxation: every particle, with probability 1 - exp(-nu_i dt) (nu_i of its
+       layer, nu_i = (1+alpha_i2)/2 nu_i2, (5.1)), takes a velocity drawn from the
+       reference Maxwellian f_i2 of (4.12): centred at u_i2 (4.16), temperature T_i2
+       (4.18), the particle's own mass; u1 = u2 is not assumed;
+     * drag (MC2): v -> u_i + exp(-zeta_i2 dt/2)(v - u_i), zeta_i2 from (4.1) with its
+       (u_i - u_j)^2 term;
+     * free flight y -> y + v_y dt; a particle that reaches a wall is re-emitted by
+       Maxwell's diffuse law at T_w with the wall velocity +-U/2 (normal component
+       from the Rayleigh law) and flies the rest of the step.
+   The steady state is reached from total equilibrium at T_w.
+
+   MEASUREMENT: after t_transient the layer moments are accumulated every
+   `sample_every` steps into `batches` consecutive batches. couette_dsmc_measure()
+   takes the bulk (the central fraction of the channel), builds s(y) = int nu2 dy
+   from the measured fields, fits u_2x(s) and T_2(s) with polynomials of degree 4
+   (as the paper), and gives a = du/ds, gamma = -(1/2m2) d^2T/ds^2 (their means over
+   the bulk, and their spread there), chi, n1/n2, |u1 - u2| and eta1, N1, M1, lambda1,
+   phi1 (and the gas's eta, lambda, phi) from their definitions (III.26)-(III.28)
+   with the measured fluxes, fields and fitted gradients. Errors: batch means.
+*/
+#ifndef COUETTE_DSMC_H
+#define COUETTE_DSMC_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#define COUETTE_DSMC_VERSION_STRING "0.1.0"
+#define COUETTE_DSMC_FORMAT_VERSION 1   /* checkpoint layout */
+
+#ifndef COUETTE_DSMC_DEF
+#ifdef COUETTE_DSMC_STATIC
+#if defined(__GNUC__) || defined(__clang__)
+#define COUETTE_DSMC_DEF static __attribute__((unused))
+#else
+#define COUETTE_DSMC_DEF static
+#endif
+#else
+#define COUETTE_DSMC_DEF extern
+#endif
+#endif
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+enum {
+    COUETTE_DSMC_OK = 0,
+    COUETTE_DSMC_EINVAL = -1,   /* bad configuration or argument */
+    COUETTE_DSMC_ENOMEM = -2,   /* the memory given is smaller than couette_dsmc_memory_size() */
+    COUETTE_DSMC_EFORMAT = -3,  /* not a checkpoint of this format, truncated, or corrupted */
+    COUETTE_DSMC_ESTATE = -4    /* not possible in the current state (e.g. no samples yet) */
+};
+COUETTE_DSMC_DEF const char *couette_dsmc_strerror(int status);
+
+enum { COUETTE_DSMC_KINETIC = 0, COUETTE_DSMC_BOLTZMANN = 1 };
+enum { COUETTE_DSMC_WALLS = 0, COUETTE_DSMC_PERIODIC = 1 };
+
+/* Random numbers: fill buf[0..n) with independent uniform 64-bit integers. */
+typedef void (*couette_dsmc_fill_fn)(void *state, uint64_t *buf, size_t n);
+
+typedef struct {
+    int d;                 /* 2 (disks) or 3 (spheres) */
+    int model;             /* COUETTE_DSMC_KINETIC */
+    int boundary;          /* COUETTE_DSMC_WALLS, or COUETTE_DSMC_PERIODIC (no walls, U = 0) */
+    double alpha22, alpha12, mu, omega;   /* as in couette.h */
+    double L;              /* wall separation, in l-bar */
+    double U;              /* wall velocity difference, in v0 (walls at +-U/2) */
+    long N2, N1;           /* simulated particles of the gas and of the impurity */
+    int layers;            /* M; dy = L/M */
+    double dt;             /* time step, in tau-bar */
+    double t_transient;    /* time before averaging starts */
+    double t_average;      /* averaging time, split into `batches` batches */
+    int batches;
+    int sample_every;      /* steps between samples of the time averages */
+    uint64_t seed;         /* seed of the built-in generator */
+} couette_dsmc_config;
+
+/* The paper's Fig. 3 system: d = 3, alpha = 0.9, mu = 2, omega = 1, L = 3.25, U = 10,
+   layers of 0.02, dt = 3e-3, 1e5 particles of each species, t_transient = 50,
+   t_average = 200, 10 batches, a sample every 10 steps, seed 1. */
+COUETTE_DSMC_DEF void couette_dsmc_config_default(couette_dsmc_config *c);
+/* COUETTE_DSMC_OK, or COUETTE_DSMC_EINVAL with the reason written to msg (if given). */
+COUETTE_DSMC_DEF int couette_dsmc_config_check(const couette_dsmc_config *c, char *msg, size_t msglen);
+/* Bytes of caller memory the simulation needs (0 for an invalid configuration). */
+COUETTE_DSMC_DEF size_t couette_dsmc_memory_size(const couette_dsmc_config *c);
+
+typedef struct couette_dsmc couette_dsmc;   /* lives inside the caller's memory */
+
+/* fill = NULL selects the built-in generator (xoshiro256**, seeded by c->seed, its
+   state part of the simulation and of its checkpoints). */
+COUETTE_DSMC_DEF int couette_dsmc_init(void *mem, size_t size, const couette_dsmc_config *c,
+                                       couette_dsmc_fill_fn fill, void *fill_state,
+                                       couette_dsmc **sim);
+/* Advances by up to max_steps steps (stops at the end of the averaging);
+   returns the number of steps taken (0 once finished). */
+COUETTE_DSMC_DEF long couette_dsmc_advance(couette_dsmc *sim, long max_steps);
+COUETTE_DSMC_DEF long couette_dsmc_step_count(const couette_dsmc *sim);
+COUETTE_DSMC_DEF long couette_dsmc_total_steps(const couette_dsmc *sim);
+COUETTE_DSMC_DEF double couette_dsmc_time(const couette_dsmc *sim);
+COUETTE_DSMC_DEF const couette_dsmc_config *couette_dsmc_get_config(const couette_dsmc *sim);
+
+/* Read access to the particles of species 2 (gas) or 1 (impurity): arrays of n
+   doubles (vz unused for d = 2). Positions y in [-L/2, L/2]. */
+typedef struct { long n; const double *y, *vx, *vy, *vz; } couette_dsmc_particles;
+COUETTE_DSMC_DEF int couette_dsmc_get_particles(const couette_dsmc *sim, int species,
+                                                couette_dsmc_particles *p);
+
+/* Profiles. One cell per layer (group = 1) or per macro-cell of `group` layers.
+   batch = -1 pools all finished batches. Moments about the species' own velocity. */
+typedef struct {
+    double y;                          /* cell centre */
+    double n, ux, uy, uz, T;           /* n/n_i-bar, u/v0, T/T_w */
+    double Pxx, Pyy, Pzz, Pxy;         /* P/(n_i-bar T_w) */
+    double qx, qy;                     /* q/(n_i-bar T_w v0) */
+} couette_dsmc_cell;
+COUETTE_DSMC_DEF int couette_dsmc_cells(const couette_dsmc *sim, int group);   /* cell count */
+COUETTE_DSMC_DEF int couette_dsmc_profile(const couette_dsmc *sim, int species, int batch, int group,
+                                          couette_dsmc_cell *out);
+/* Instantaneous n, u, T per layer (the fields of the current step; P, q = 0). */
+COUETTE_DSMC_DEF int couette_dsmc_instant(const couette_dsmc *sim, int species, couette_dsmc_cell *out);
+
+/* Bulk measurement. */
+typedef struct { double value, err; int ok; } couette_dsmc_estimate;   /* ok = 0: undefined */
+typedef struct {
+    couette_dsmc_estimate a, gamma, chi, n1_n2, u1_minus_u2;
+    couette_dsmc_estimate eta1, N1, M1, lambda1, phi1;
+    couette_dsmc_estimate eta, lambda, phi;         /* the gas's own */
+    couette_dsmc_estimate a_spread, gamma_spread;   /* half range of a(s), gamma(s) in the bulk */
+    couette_dsmc_estimate p2_spread;                /* half range of p2/<p2> in the bulk */
+    double y_lo, y_hi;                              /* the bulk */
+    int layers_used, batches_used;
+} couette_dsmc_bulk;
+COUETTE_DSMC_DEF int couette_dsmc_measure(const couette_dsmc *sim, double bulk_fraction,
+                                          couette_dsmc_bulk *out);
+
+/* Checkpoints: a byte image of the whole state with a format version and a checksum.
+   Restoring it and advancing gives bitwise the same results as never stopping (with
+   the built-in generator; a user generator must be saved and restored by its owner). */
+COUETTE_DSMC_DEF size_t couette_dsmc_checkpoint_size(const couette_dsmc *sim);
+COUETTE_DSMC_DEF int couette_dsmc_checkpoint_save(const couette_dsmc *sim, void *buf, size_t size);
+COUETTE_DSMC_DEF int couette_dsmc_checkpoint_config(const void *buf, size_t size, couette_dsmc_config *c);
+COUETTE_DSMC_DEF int couette_dsmc_checkpoint_load(const void *buf, size_t size, void *mem, size_t memsize,
+                                                  couette_dsmc_fill_fn fill, void *fill_state,
+                                                  couette_dsmc **sim);
+
+/* The built-in generator, usable on its own: xoshiro256** (Blackman & Vigna),
+   seeded through splitmix64. */
+typedef struct { uint64_t s[4]; } couette_xoshiro256;
+COUETTE_DSMC_DEF void couette_xoshiro256_seed(couette_xoshiro256 *g, uint64_t seed);
+COUETTE_DSMC_DEF void couette_xoshiro256_fill(void *g, uint64_t *buf, size_t n);
+
+#ifdef __cplusplus
+}
+#endif
+#endif /* COUETTE_DSMC_H */
+
+/* ======================================================================================
+   IMPLEMENTATION
+   ====================================================================================== */
+#ifdef COUETTE_DSMC_IMPLEMENTATION
+#ifndef COUETTE_DSMC__IMPLEMENTATION_DONE
+#define COUETTE_DSMC__IMPLEMENTATION_DONE
+
+#include <math.h>
+#include <string.h>
+
+#ifndef COUETTE_DSMC_EXP
+#define COUETTE_DSMC_EXP(x) exp(x)
+#endif
+#ifndef COUETTE_DSMC_LOG
+#define COUETTE_DSMC_LOG(x) log(x)
+#endif
+#ifndef COUETTE_DSMC_SQRT
+#define COUETTE_DSMC_SQRT(x) sqrt(x)
+#endif
+#ifndef COUETTE_DSMC_COS
+#define COUETTE_DSMC_COS(x) cos(x)
+#endif
+#ifndef COUETTE_DSMC_SIN
+#define COUETTE_DSMC_SIN(x) sin(x)
+#endif
+#ifndef COUETTE_DSMC_FABS
+#define COUETTE_DSMC_FABS(x) fabs(x)
+#endif
+#ifndef COUETTE_DSMC_MEMCPY
+#define COUETTE_DSMC_MEMCPY(d, s, n) memcpy(d, s, n)
+#endif
+#ifndef COUETTE_DSMC_MEMSET
+#define COUETTE_DSMC_MEMSET(d, v, n) memset(d, v, n)
+#endif
+
+#define COUETTE_DSMC__TWOPI 6.283185307179586477
+#define COUETTE_DSMC__TW 0.5                 /* T_w in units of m2 v0^2 */
+#define COUETTE_DSMC__MAGIC 0x434d53444554544fULL   /* "OTTEDSMC" */
+#define COUETTE_DSMC__NRNG 1024
+#define COUETTE_DSMC__NSAMP 12               /* sampled moments per layer */
+#define COUETTE_DSMC__ACC 8                  /* per-step moments n, v, v^2 per layer (padded) */
+#define COUETTE_DSMC__ALIGN 64
+#define COUETTE_DSMC__FINITE(x) ((x) - (x) == 0.0)
+
+/* Field parameters of one layer for one species, set from the moments of the
+   previous step (couette_dsmc__fields) and read by the particle pass. */
+typedef struct {               /* read for every particle: 40 bytes */
+    double f;                  /* drag factor exp(-zeta_i2 dt/2): v -> f v + g */
+    double gx, gy, gz;         /* (1 - f) u_i, u_i the species flow velocity */
+    double lam;                /* relaxation hazard nu_i dt */
+} couette_dsmc__lay;
+typedef struct {               /* read at relaxations only */
+    double rx, ry, rz, sr;     /* reference Maxwellian: centre u_i2, sqrt(T_i2/m_i) */
+} couette_dsmc__ref;
+
+/* The whole state; followed, in the same memory block, by the arrays at the given
+   byte offsets. Pointer-free except for the generator callback (reset on load), so
+   that a checkpoint is a byte image. */
+struct couette_dsmc {
+    uint64_t magic, version, block_size;
+    couette_dsmc_config cfg;
+    long step, steps_transient, steps_batch, steps_total;
+    long samples[64];              /* samples taken per batch (batches <= 64) */
+    double dy, m[3];               /* m[1] = mu, m[2] = 1 */
+    uint64_t rng_state[4];         /* built-in xoshiro256** */
+    uint64_t rng_pos, rng_have_spare;
+    double rng_spare;              /* cached second Box-Muller normal */
+    double hz_sum[3], hz_next[3];  /* relaxation clock per species (see the pass) */
+    size_t off_p[3][4];            /* particles: [species][y, vx, vy, vz] */
+    size_t off_lay[3];             /* couette_dsmc__lay[layers] */
+    size_t off_ref[3];             /* couette_dsmc__ref[layers] */
+    size_t off_acc[3];             /* per-step moments: [layers][ACC] */
+    size_t off_samp;               /* sampled moments: [batch][species 0..1][layers][NSAMP] */
+    size_t off_rng;                /* uint64_t[NRNG] */
+    couette_dsmc_fill_fn fill;
+    void *fill_state;
+};
+
+#define COUETTE_DSMC__PTR(s, off, type) ((type *)((char *)(s) + (off)))
+#define COUETTE_DSMC__CPTR(s, off, type) ((const type *)((const char *)(s) + (off)))
+
+COUETTE_DSMC_DEF const char *couette_dsmc_strerror(int status)
+{
+    switch (status) {
+    case COUETTE_DSMC_OK: return "success";
+    case COUETTE_DSMC_EINVAL: return "invalid configuration or argument";
+    case COUETTE_DSMC_ENOMEM: return "the memory given is smaller than couette_dsmc_memory_size()";
+    case COUETTE_DSMC_EFORMAT: return "not a couette_dsmc checkpoint of this format version, truncated, or corrupted";
+    case COUETTE_DSMC_ESTATE: return "not possible in the current state (no finished averaging batch yet?)";
+    default: return "unknown couette_dsmc status code";
+    }
+}
+
+/* ---------------------------------------------------------------------------------
+   Random numbers: xoshiro256** (D. Blackman, S. Vigna, 2018), splitmix64 seeding.
+   --------------------------------------------------------------------------------- */
+static uint64_t couette_dsmc__rotl(uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
+
+COUETTE_DSMC_DEF void couette_xoshiro256_seed(couette_xoshiro256 *g, uint64_t seed)
+{
+    int i;
+    for (i = 0; i < 4; ++i) {
+        uint64_t z = (seed += 0x9e3779b97f4a7c15ULL);
+        z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+        z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+        g->s[i] = z ^ (z >> 31);
+    }
+}
+
+COUETTE_DSMC_DEF void couette_xoshiro256_fill(void *gv, uint64_t *buf, size_t n)
+{
+    couette_xoshiro256 *g = (couette_xoshiro256 *)gv;
+    uint64_t s0 = g->s[0], s1 = g->s[1], s2 = g->s[2], s3 = g->s[3];
+    size_t i;
+    for (i = 0; i < n; ++i) {
+        uint64_t t = s1 << 17;
+        buf[i] = couette_dsmc__rotl(s1 * 5, 7) * 9;
+        s2 ^= s0; s3 ^= s1; s1 ^= s2; s0 ^= s3;
+        s2 ^= t;
+        s3 = couette_dsmc__rotl(s3, 45);
+    }
+    g->s[0] = s0; g->s[1] = s1; g->s[2] = s2; g->s[3] = s3;
+}
+
+static void couette_dsmc__refill(couette_dsmc *s)
+{
+    uint64_t *buf = COUETTE_DSMC__PTR(s, s->off_rng, uint64_t);
+    if (s->fill) s->fill(s->fill_state, buf, COUETTE_DSMC__NRNG);
+    else couette_xoshiro256_fill(s->rng_state, buf, COUETTE_DSMC__NRNG);
+    s->rng_pos = 0;
+}
+
+static uint64_t couette_dsmc__u64(couette_dsmc *s)
+{
+    if (s->rng_pos == COUETTE_DSMC__NRNG) couette_dsmc__refill(s);
+    return COUETTE_DSMC__PTR(s, s->off_rng, uint64_t)[s->rng_pos++];
+}
+
+/* uniform in (0, 1]: never 0, so log() is safe */
+static double couette_dsmc__uniform(couette_dsmc *s)
+{
+    return ((couette_dsmc__u64(s) >> 11) + 1) * (1.0 / 9007199254740992.0);
+}
+
+/* standard normal by Box-Muller, the second value of each pair kept for the next call */
+static double couette_dsmc__normal(couette_dsmc *s)
+{
+    double r, t;
+    if (s->rng_have_spare) {
+        s->rng_have_spare = 0;
+        return s->rng_spare;
+    }
+    r = COUETTE_DSMC_SQRT(-2.0 * COUETTE_DSMC_LOG(couette_dsmc__uniform(s)));
+    t = COUETTE_DSMC__TWOPI * couette_dsmc__uniform(s);
+    s->rng_spare = r * COUETTE_DSMC_SIN(t);
+    s->rng_have_spare = 1;
+    return r * COUETTE_DSMC_COS(t);
+}
+
+/* ---------------------------------------------------------------------------------
+   Configuration.
+   --------------------------------------------------------------------------------- */
+COUETTE_DSMC_DEF void couette_dsmc_config_default(couette_dsmc_config *c)
+{
+    COUETTE_DSMC_MEMSET(c, 0, sizeof *c);
+    c->d = 3;
+    c->model = COUETTE_DSMC_KINETIC;
+    c->boundary = COUETTE_DSMC_WALLS;
+    c->alpha22 = c->alpha12 = 0.9;
+    c->mu = 2.0;
+    c->omega = 1.0;
+    c->L = 3.25;
+    c->U = 10.0;
+    c->N2 = c->N1 = 100000;
+    c->layers = 163;
+    c->dt = 3e-3;
+    c->t_transient = 50.0;
+    c->t_average = 200.0;
+    c->batches = 10;
+    c->sample_every = 10;
+    c->seed = 1;
+}
+
+static int couette_dsmc__fail(char *msg, size_t len, const char *text)
+{
+    if (msg && len) {
+        size_t n = strlen(text);
+        if (n >= len) n = len - 1;
+        COUETTE_DSMC_MEMCPY(msg, text, n);
+        msg[n] = '\0';
+    }
+    return COUETTE_DSMC_EINVAL;
+}
+
+COUETTE_DSMC_DEF int couette_dsmc_config_check(const couette_dsmc_config *c, char *msg, size_t len)
+{
+    double vmax, mmin;
+    if (!c) return couette_dsmc__fail(msg, len, "no configuration");
+    if (c->d != 2 && c->d != 3) return couette_dsmc__fail(msg, len, "d must be 2 or 3");
+    if (c->model != COUETTE_DSMC_KINETIC) return couette_dsmc__fail(msg, len, "unknown model");
+    if (c->boundary != COUETTE_DSMC_WALLS && c->boundary != COUETTE_DSMC_PERIODIC)
+        return couette_dsmc__fail(msg, len, "unknown boundary");
+    if (!(c->alpha22 > 0 && c->alpha22 <= 1)) return couette_dsmc__fail(msg, len, "alpha22 must be in (0, 1]");
+    if (!(c->alpha12 > 0 && c->alpha12 <= 1)) return couette_dsmc__fail(msg, len, "alpha12 must be in (0, 1]");
+    if (!(c->mu >= 1e-4 && c->mu <= 1e4)) return couette_dsmc__fail(msg, len, "mu must be in [1e-4, 1e4]");
+    if (!(c->omega >= 1e-3 && c->omega <= 1e3)) return couette_dsmc__fail(msg, len, "omega must be in [1e-3, 1e3]");
+    if (!(c->L > 0 && COUETTE_DSMC__FINITE(c->L))) return couette_dsmc__fail(msg, len, "L must be positive and finite");
+    if (!(c->U >= 0 && COUETTE_DSMC__FINITE(c->U))) return couette_dsmc__fail(msg, len, "U must be >= 0 and finite");
+    if (c->boundary == COUETTE_DSMC_PERIODIC && c->U != 0)
+        return couette_dsmc__fail(msg, len, "periodic boundaries need U = 0");
+    if (c->N2 < 1) return couette_dsmc__fail(msg, len, "N2 must be >= 1");
+    if (c->N1 < 0) return couette_dsmc__fail(msg, len, "N1 must be >= 0");
+    if (c->N2 > 2000000000L || c->N1 > 2000000000L) return couette_dsmc__fail(msg, len, "too many particles");
+    if (c->layers < 1 || c->layers > 10000000) return couette_dsmc__fail(msg, len, "layers must be in [1, 1e7]");
+    if (!(c->dt > 0 && COUETTE_DSMC__FINITE(c->dt))) return couette_dsmc__fail(msg, len, "dt must be positive and finite");
+    /* nu dt: nu2 = 1 at the mean density and T_w, and the fields stay within a few
+       times that in the flows this code is for */
+    if (c->dt > 0.05) return couette_dsmc__fail(msg, len, "dt too large: nu dt must stay small (dt <= 0.05 tau-bar)");
+    /* no particle may cross the channel in one step */
+    mmin = c->mu < 1 ? c->mu : 1.0;
+    vmax = 0.5 * c->U + 6.0 * COUETTE_DSMC_SQRT(COUETTE_DSMC__TW / mmin);
+    if (c->boundary == COUETTE_DSMC_WALLS && vmax * c->dt > 0.5 * c->L)
+        return couette_dsmc__fail(msg, len, "dt too large: a fast particle would cross the channel in one step");
+    if (!(c->t_transient >= 0 && COUETTE_DSMC__FINITE(c->t_transient)) ||
+        !(c->t_average >= 0 && COUETTE_DSMC__FINITE(c->t_average)))
+        return couette_dsmc__fail(msg, len, "t_transient and t_average must be >= 0 and finite");
+    if (c->t_transient / c->dt > 1e15 || c->t_average / c->dt > 1e15)
+        return couette_dsmc__fail(msg, len, "too many steps");
+    if (c->batches < 1 || c->batches > 64) return couette_dsmc__fail(msg, len, "batches must be in [1, 64]");
+    if (c->sample_every < 1) return couette_dsmc__fail(msg, len, "sample_every must be >= 1");
+    return COUETTE_DSMC_OK;
+}
+
+static size_t couette_dsmc__round(size_t n)
+{
+    return (n + COUETTE_DSMC__ALIGN - 1) / COUETTE_DSMC__ALIGN * COUETTE_DSMC__ALIGN;
+}
+
+/* Lays out the block; returns its size. */
+static size_t couette_dsmc__layout(const couette_dsmc_config *c, couette_dsmc *s)
+{
+    size_t off = couette_dsmc__round(sizeof(couette_dsmc)), M = (size_t)c->layers + 1;   /* + 1: y = L/2 */
+    int sp, k;
+    for (sp = 1; sp <= 2; ++sp) {
+        size_t n = (size_t)(sp == 1 ? c->N1 : c->N2);
+        for (k = 0; k < 4; ++k) {
+            if (s) s->off_p[sp][k] = off;
+            off += couette_dsmc__round(n * sizeof(double));
+        }
+        if (s) s->off_lay[sp] = off;
+        off += couette_dsmc__round(M * sizeof(couette_dsmc__lay));
+        if (s) s->off_ref[sp] = off;
+        off += couette_dsmc__round(M * sizeof(couette_dsmc__ref));
+        if (s) s->off_acc[sp] = off;
+        off += couette_dsmc__round(M * COUETTE_DSMC__ACC * sizeof(double));
+    }
+    if (s) s->off_samp = off;
+    off += couette_dsmc__round((size_t)c->batches * 2 * M * COUETTE_DSMC__NSAMP * sizeof(double));
+    if (s) s->off_rng = off;
+    off += couette_dsmc__round(COUETTE_DSMC__NRNG * sizeof(uint64_t));
+    return off;
+}
+
+COUETTE_DSMC_DEF size_t couette_dsmc_memory_size(const couette_dsmc_config *c)
+{
+    if (couette_dsmc_config_check(c, 0, 0) != COUETTE_DSMC_OK) return 0;
+    return couette_dsmc__layout(c, 0);
+}
+
+/* ---------------------------------------------------------------------------------
+   Fields of one step from the moments of the particles (per layer):
+     n_i, u_i, T~_i (10.1); gas: nu2 = (n2/n2-bar) sqrt(2 T~2) (so nu2 = 1 at the mean
+     density and T_w), zeta22 = (1-alpha22)/2 nu2 (4.n), reference f22: (u2, T~2);
+     impurity: nu1 = (1+a12)/(1+a22) ((1+omega)/2)^{d-1} n2 sqrt(T~1/mu + T~2) from (5.1),
+     zeta12 = nu1 (1-a12)/(1+mu)^2 [1 + mu T~2/T~1 + 3 mu |u1-u2|^2/(2d T~1)] (4.1),
+     u12 = (mu u1 + u2)/(1+mu) (4.16),
+     T12 = T~1 + 2mu/(1+mu)^2 {T~2 - T~1 + |u1-u2|^2/(2d) [1 + (T~2-T~1)/(T~1/mu + T~2)]} (4.18).
+   A layer with fewer than 2 particles of a species takes the gas's (or T_w) values.
+   --------------------------------------------------------------------------------- */
+static void couette_dsmc__moments(const couette_dsmc *s, int sp, int I, double *n, double *u, double *T)
+{
+    const double *a = COUETTE_DSMC__CPTR(s, s->off_acc[sp], double) + COUETTE_DSMC__ACC * I;
+    long N = sp == 1 ? s->cfg.N1 : s->cfg.N2;
+    double cnt = a[0];
+    *n = N > 0 ? cnt * s->cfg.layers / (double)N : 0.0;
+    if (cnt >= 2) {
+        u[0] = a[1] / cnt; u[1] = a[2] / cnt; u[2] = a[3] / cnt;
+        *T = s->m[sp] * (a[4] - cnt * (u[0] * u[0] + u[1] * u[1] + u[2] * u[2])) / (s->cfg.d * (cnt - 1));
+        if (!(*T > 0)) *T = 1e-12;
+    } else {
+        u[0] = u[1] = u[2] = 0.0;
+        *T = -1.0;                              /* unknown */
+    }
+}
+
+static void couette_dsmc__fields(couette_dsmc *s)
+{
+    const couette_dsmc_config *c = &s->cfg;
+    couette_dsmc__lay *g = COUETTE_DSMC__PTR(s, s->off_lay[2], couette_dsmc__lay);
+    couette_dsmc__lay *im = COUETTE_DSMC__PTR(s, s->off_lay[1], couette_dsmc__lay);
+    couette_dsmc__ref *gr = COUETTE_DSMC__PTR(s, s->off_ref[2], couette_dsmc__ref);
+    couette_dsmc__ref *ir = COUETTE_DSMC__PTR(s, s->off_ref[1], couette_dsmc__ref);
+    double dt = c->dt, mu = c->mu, d = c->d, zs = 0.5 * (1.0 - c->alpha22);
+    double c1 = (1.0 + c->alpha12) / (1.0 + c->alpha22) * (c->d == 3 ? 0.25 * (1 + c->omega) * (1 + c->omega) : 0.5 * (1 + c->omega));
+    double mp2 = (1.0 + mu) * (1.0 + mu);
+    int I;
+    for (I = 0; I < c->layers; ++I) {
+        double n2, u2[3], T2, n1, u1[3], T1, nu, zeta, du2;
+        couette_dsmc__moments(s, 2, I, &n2, u2, &T2);
+        if (T2 < 0) T2 = COUETTE_DSMC__TW;
+        nu = n2 * COUETTE_DSMC_SQRT(2.0 * T2);
+        zeta = zs * nu;
+        g[I].f = COUETTE_DSMC_EXP(-0.5 * zeta * dt);
+        g[I].gx = (1.0 - g[I].f) * u2[0]; g[I].gy = (1.0 - g[I].f) * u2[1]; g[I].gz = (1.0 - g[I].f) * u2[2];
+        g[I].lam = nu * dt;
+        gr[I].rx = u2[0]; gr[I].ry = u2[1]; gr[I].rz = u2[2];
+        gr[I].sr = COUETTE_DSMC_SQRT(T2);       /* m2 = 1 */
+        if (c->N1 == 0) continue;
+        couette_dsmc__moments(s, 1, I, &n1, u1, &T1);
+        if (T1 < 0) { u1[0] = u2[0]; u1[1] = u2[1]; u1[2] = u2[2]; T1 = T2; }
+        du2 = (u1[0] - u2[0]) * (u1[0] - u2[0]) + (u1[1] - u2[1]) * (u1[1] - u2[1]) + (u1[2] - u2[2]) * (u1[2] - u2[2]);
+        nu = c1 * n2 * COUETTE_DSMC_SQRT(T1 / mu + T2);
+        zeta = nu * (1.0 - c->alpha12) / mp2 * (1.0 + mu * T2 / T1 + 1.5 * mu * du2 / (d * T1));
+        im[I].f = COUETTE_DSMC_EXP(-0.5 * zeta * dt);
+        im[I].gx = (1.0 - im[I].f) * u1[0]; im[I].gy = (1.0 - im[I].f) * u1[1]; im[I].gz = (1.0 - im[I].f) * u1[2];
+        im[I].lam = nu * dt;
+        ir[I].rx = (mu * u1[0] + u2[0]) / (1.0 + mu);
+        ir[I].ry = (mu * u1[1] + u2[1]) / (1.0 + mu);
+        ir[I].rz = (mu * u1[2] + u2[2]) / (1.0 + mu);
+        {
+            double T12 = T1 + 2.0 * mu / mp2 * (T2 - T1 + du2 / (2.0 * d) * (1.0 + (T2 - T1) / (T1 / mu + T2)));
+            if (!(T12 > 1e-12)) T12 = 1e-12;
+            ir[I].sr = COUETTE_DSMC_SQRT(T12 / mu);
+        }
+        (void)n1;
+    }
+    g[c->layers] = g[c->layers - 1];            /* y = +L/2 exactly falls into layer M */
+    im[c->layers] = im[c->layers - 1];
+    gr[c->layers] = gr[c->layers - 1];
+    ir[c->layers] = ir[c->layers - 1];
+}
+
+/* ---------------------------------------------------------------------------------
+   Walls: diffuse reflection at T_w. A particle that would leave through y = +-L/2
+   during the step stops at the wall at t_hit, is re-emitted with
+   v_x = +-U/2 + N(0, T_w/m), v_z = N(0, T_w/m), v_y = -+ sqrt(-2 (T_w/m) ln u)
+   (Rayleigh, the flux-weighted normal law), and flies the remaining dt - t_hit.
+   Periodic boundaries wrap y instead.
+   --------------------------------------------------------------------------------- */
+static double couette_dsmc__wall(couette_dsmc *s, int sp, double y0, double *vx, double *vy, double *vz)
+{
+    const couette_dsmc_config *c = &s->cfg;
+    double h = 0.5 * c->L, left = c->dt, sig = COUETTE_DSMC_SQRT(COUETTE_DSMC__TW / s->m[sp]), y = y0 + *vy * left;
+    int k;
+    if (c->boundary == COUETTE_DSMC_PERIODIC) {
+        y -= c->L * floor((y + h) / c->L);
+        return y < -h ? -h : (y > h ? h : y);
+    }
+    for (k = 0; k < 16 && (y > h || y < -h); ++k) {
+        double wall = y > h ? h : -h, tw = (wall - y0) / *vy;
+        if (!(tw >= 0)) tw = 0;
+        if (tw > left) tw = left;
+        left -= tw;
+        *vx = (wall > 0 ? 0.5 : -0.5) * c->U + sig * couette_dsmc__normal(s);
+        if (c->d == 3) *vz = sig * couette_dsmc__normal(s);
+        *vy = sig * COUETTE_DSMC_SQRT(-2.0 * COUETTE_DSMC_LOG(couette_dsmc__uniform(s)));
+        if (wall > 0) *vy = -*vy;
+        y0 = wall;
+        y = wall + *vy * left;
+    }
+    return y > h ? h : (y < -h ? -h : y);
+}
+
+static int couette_dsmc__layer(const couette_dsmc *s, double y)
+{
+    int I = (int)((y + 0.5 * s->cfg.L) / s->dy);
+    return I < 0 ? 0 : (I >= s->cfg.layers ? s->cfg.layers - 1 : I);
+}
+
+/* Rare paths of the particle loop, kept out of it (a smaller loop keeps its state in
+   registers): the relaxation to f_i2 and the wall re-emission. */
+#if defined(__GNUC__) || defined(__clang__)
+#define COUETTE_DSMC__COLD __attribute__((noinline, cold))
+#else
+#define COUETTE_DSMC__COLD
+#endif
+
+static COUETTE_DSMC__COLD void couette_dsmc__relax(couette_dsmc *s, int sp, int I, double *x, double *v, double *w)
+{
+    const couette_dsmc__ref *R = COUETTE_DSMC__PTR(s, s->off_ref[sp], couette_dsmc__ref) + I;
+    *x = R->rx + R->sr * couette_dsmc__normal(s);
+    *v = R->ry + R->sr * couette_dsmc__normal(s);
+    if (s->cfg.d == 3) *w = R->rz + R->sr * couette_dsmc__normal(s);
+}
+
+static COUETTE_DSMC__COLD double couette_dsmc__wall_cold(couette_dsmc *s, int sp, double y0, double *x, double *v, double *w)
+{
+    return couette_dsmc__wall(s, sp, y0, x, v, w);
+}
+
+/* ---------------------------------------------------------------------------------
+   One step for one species, kinetic model: relaxation, drag, flight, walls; the
+   moments of the new state go to the per-step accumulators (and, on sampling steps,
+   to the batch's time averages).
+   Relaxation decisions: particle k relaxes with probability 1 - exp(-lam_k),
+   lam_k = nu_i dt of its layer, independently of the others. Equivalently (and
+   exactly, by the memorylessness of the exponential law) one runs a clock through
+   the particles: the hazards lam_k are summed until the sum reaches a threshold
+   E ~ Exp(1); that particle relaxes, the sum restarts and a new E is drawn. So
+   random numbers are needed only at the ~nu dt N relaxations, not per particle.
+   Layer arrays have M + 1 entries so that y = +L/2 needs no clamping.
+   --------------------------------------------------------------------------------- */
+static void couette_dsmc__pass(couette_dsmc *s, int sp, double *samp)
+{
+    const couette_dsmc_config *c = &s->cfg;
+    const long n = sp == 1 ? c->N1 : c->N2;
+    double *const Y = COUETTE_DSMC__PTR(s, s->off_p[sp][0], double);
+    double *const VX = COUETTE_DSMC__PTR(s, s->off_p[sp][1], double);
+    double *const VY = COUETTE_DSMC__PTR(s, s->off_p[sp][2], double);
+    double *const VZ = COUETTE_DSMC__PTR(s, s->off_p[sp][3], double);
+    const couette_dsmc__lay *const F = COUETTE_DSMC__PTR(s, s->off_lay[sp], couette_dsmc__lay);
+    double *const acc = COUETTE_DSMC__PTR(s, s->off_acc[sp], double);
+    const double h = 0.5 * c->L, inv_dy = 1.0 / s->dy, dt = c->dt;
+    const int M = c->layers;
+    double hz = s->hz_sum[sp], E = s->hz_next[sp];
+    long k;
+    COUETTE_DSMC_MEMSET(acc, 0, (size_t)(M + 1) * COUETTE_DSMC__ACC * sizeof(double));
+    for (k = 0; k < n; ++k) {
+        double y = Y[k], x = VX[k], v = VY[k], w = VZ[k], yn, *a;
+        const couette_dsmc__lay *L = F + (int)((y + h) * inv_dy);   /* y in [-h, h] */
+        hz += L->lam;
+        if (hz >= E) {                                           /* relaxation to f_i2 */
+            double t[3];                                         /* (x, v, w never have */
+            t[0] = x; t[1] = v; t[2] = w;                        /* their address taken) */
+            couette_dsmc__relax(s, sp, (int)(L - F), t, t + 1, t + 2);
+            x = t[0]; v = t[1]; w = t[2];
+            hz = 0.0;
+            E = -COUETTE_DSMC_LOG(couette_dsmc__uniform(s));
+        }
+        x = L->f * x + L->gx;                                    /* drag, (MC2) */
+        v = L->f * v + L->gy;
+        w = L->f * w + L->gz;
+        yn = y + v * dt;
+        if (yn > h || yn < -h) {
+            double t[3];
+            t[0] = x; t[1] = v; t[2] = w;
+            yn = couette_dsmc__wall_cold(s, sp, y, t, t + 1, t + 2);
+            x = t[0]; v = t[1]; w = t[2];
+        }
+        Y[k] = yn; VX[k] = x; VY[k] = v; VZ[k] = w;
+        a = acc + COUETTE_DSMC__ACC * (int)((yn + h) * inv_dy);
+        a[0] += 1.0; a[1] += x; a[2] += v; a[3] += w; a[4] += x * x + v * v + w * w;
+        if (samp) {
+            double *q = samp + COUETTE_DSMC__NSAMP * (int)((yn + h) * inv_dy), v2 = x * x + v * v + w * w;
+            q[0] += 1.0; q[1] += x; q[2] += v; q[3] += w;
+            q[4] += x * x; q[5] += v * v; q[6] += w * w;
+            q[7] += x * v; q[8] += x * w; q[9] += v * w;
+            q[10] += v2 * x; q[11] += v2 * v;
+        }
+    }
+    s->hz_sum[sp] = hz;
+    s->hz_next[sp] = E;
+    {   /* fold the y = +L/2 entry into the last layer */
+        int j;
+        for (j = 0; j < COUETTE_DSMC__ACC; ++j) {
+            acc[COUETTE_DSMC__ACC * (M - 1) + j] += acc[COUETTE_DSMC__ACC * M + j];
+            acc[COUETTE_DSMC__ACC * M + j] = 0.0;
+        }
+        if (samp)
+            for (j = 0; j < COUETTE_DSMC__NSAMP; ++j) {
+                samp[COUETTE_DSMC__NSAMP * (M - 1) + j] += samp[COUETTE_DSMC__NSAMP * M + j];
+                samp[COUETTE_DSMC__NSAMP * M + j] = 0.0;
+            }
+    }
+}
+
+/* moments of the initial (or loaded) particles, without moving them */
+static void couette_dsmc__accumulate(couette_dsmc *s, int sp)
+{
+    const couette_dsmc_config *c = &s->cfg;
+    long n = sp == 1 ? c->N1 : c->N2, k;
+    const double *Y = COUETTE_DSMC__PTR(s, s->off_p[sp][0], double);
+    const double *VX = COUETTE_DSMC__PTR(s, s->off_p[sp][1], double);
+    const double *VY = COUETTE_DSMC__PTR(s, s->off_p[sp][2], double);
+    const double *VZ = COUETTE_DSMC__PTR(s, s->off_p[sp][3], double);
+    double *acc = COUETTE_DSMC__PTR(s, s->off_acc[sp], double);
+    COUETTE_DSMC_MEMSET(acc, 0, (size_t)(c->layers + 1) * COUETTE_DSMC__ACC * sizeof(double));
+    for (k = 0; k < n; ++k) {
+        double *a = acc + COUETTE_DSMC__ACC * couette_dsmc__layer(s, Y[k]), w = c->d == 3 ? VZ[k] : 0.0;
+        a[0] += 1; a[1] += VX[k]; a[2] += VY[k]; a[3] += w;
+        a[4] += VX[k] * VX[k] + VY[k] * VY[k] + w * w;
+    }
+}
+
+COUETTE_DSMC_DEF int couette_dsmc_init(void *mem, size_t size, const couette_dsmc_config *c,
+                                       couette_dsmc_fill_fn fill, void *fill_state, couette_dsmc **out)
+{
+    couette_dsmc *s = (couette_dsmc *)mem;
+    size_t need;
+    int sp;
+    long k;
+    if (!mem || !out || couette_dsmc_config_check(c, 0, 0) != COUETTE_DSMC_OK) return COUETTE_DSMC_EINVAL;
+    need = couette_dsmc__layout(c, 0);
+    if (size < need) return COUETTE_DSMC_ENOMEM;
+    COUETTE_DSMC_MEMSET(mem, 0, need);
+    s->magic = COUETTE_DSMC__MAGIC;
+    s->version = COUETTE_DSMC_FORMAT_VERSION;
+    s->block_size = need;
+    s->cfg = *c;
+    couette_dsmc__layout(c, s);
+    s->dy = c->L / c->layers;
+    s->m[1] = c->mu; s->m[2] = 1.0;
+    s->steps_transient = (long)(c->t_transient / c->dt + 0.5);
+    s->steps_batch = (long)(c->t_average / c->dt / c->batches + 0.5);
+    s->steps_total = s->steps_transient + s->steps_batch * c->batches;
+    s->fill = fill; s->fill_state = fill_state;
+    {
+        couette_xoshiro256 g;
+        couette_xoshiro256_seed(&g, c->seed);
+        COUETTE_DSMC_MEMCPY(s->rng_state, g.s, sizeof g.s);
+    }
+    s->rng_pos = COUETTE_DSMC__NRNG;            /* empty buffer */
+    s->hz_next[1] = -COUETTE_DSMC_LOG(couette_dsmc__uniform(s));
+    s->hz_next[2] = -COUETTE_DSMC_LOG(couette_dsmc__uniform(s));
+    /* total equilibrium at T_w: uniform positions, Maxwellian velocities, u = 0 */
+    for (sp = 2; sp >= 1; --sp) {
+        long n = sp == 1 ? c->N1 : c->N2;
+        double *Y = COUETTE_DSMC__PTR(s, s->off_p[sp][0], double);
+        double *V[3];
+        double sig = COUETTE_DSMC_SQRT(COUETTE_DSMC__TW / s->m[sp]);
+        V[0] = COUETTE_DSMC__PTR(s, s->off_p[sp][1], double);
+        V[1] = COUETTE_DSMC__PTR(s, s->off_p[sp][2], double);
+        V[2] = COUETTE_DSMC__PTR(s, s->off_p[sp][3], double);
+        for (k = 0; k < n; ++k) {
+            Y[k] = (couette_dsmc__uniform(s) - 0.5) * c->L;
+            V[0][k] = sig * couette_dsmc__normal(s);
+            V[1][k] = sig * couette_dsmc__normal(s);
+            V[2][k] = c->d == 3 ? sig * couette_dsmc__normal(s) : 0.0;
+        }
+        couette_dsmc__accumulate(s, sp);
+    }
+    couette_dsmc__fields(s);
+    *out = s;
+    return COUETTE_DSMC_OK;
+}
+
+COUETTE_DSMC_DEF long couette_dsmc_advance(couette_dsmc *s, long max_steps)
+{
+    long done = 0;
+    if (!s) return 0;
+    while (done < max_steps && s->step < s->steps_total) {
+        double *samp = 0;
+        long t = s->step + 1 - s->steps_transient;     /* step index within the averaging */
+        if (t > 0 && (t % s->cfg.sample_every) == 0) {
+            long b = (t - 1) / s->steps_batch;
+            if (b >= s->cfg.batches) b = s->cfg.batches - 1;
+            samp = COUETTE_DSMC__PTR(s, s->off_samp, double) + (size_t)b * 2 * (s->cfg.layers + 1) * COUETTE_DSMC__NSAMP;
+            s->samples[b]++;
+        }
+        couette_dsmc__pass(s, 2, samp ? samp + (size_t)(s->cfg.layers + 1) * COUETTE_DSMC__NSAMP : 0);
+        if (s->cfg.N1) couette_dsmc__pass(s, 1, samp);
+        couette_dsmc__fields(s);
+        ++s->step;
+        ++done;
+    }
+    return done;
+}
+
+COUETTE_DSMC_DEF long couette_dsmc_step_count(const couette_dsmc *s) { return s ? s->step : 0; }
+COUETTE_DSMC_DEF long couette_dsmc_total_steps(const couette_dsmc *s) { return s ? s->steps_total : 0; }
+COUETTE_DSMC_DEF double couette_dsmc_time(const couette_dsmc *s) { return s ? s->step * s->cfg.dt : 0.0; }
+COUETTE_DSMC_DEF const couette_dsmc_config *couette_dsmc_get_config(const couette_dsmc *s) { return s ? &s->cfg : 0; }
+
+COUETTE_DSMC_DEF int couette_dsmc_get_particles(const couette_dsmc *s, int sp, couette_dsmc_particles *p)
+{
+    if (!s || !p || (sp != 1 && sp != 2)) return COUETTE_DSMC_EINVAL;
+    p->n = sp == 1 ? s->cfg.N1 : s->cfg.N2;
+    p->y = COUETTE_DSMC__CPTR(s, s->off_p[sp][0], double);
+    p->vx = COUETTE_DSMC__CPTR(s, s->off_p[sp][1], double);
+    p->vy = COUETTE_DSMC__CPTR(s, s->off_p[sp][2], double);
+    p->vz = COUETTE_DSMC__CPTR(s, s->off_p[sp][3], double);
+    return COUETTE_DSMC_OK;
+}
+
+/* ---------------------------------------------------------------------------------
+   Profiles from the sampled moments. For a cell with K sampled particle moments
+   (over all samples), mean velocity u = sum v / K, and about a reference velocity
+   w (the own u, or the gas's for the bulk coefficients):
+     P_ij = n m (<v_i v_j> - w_i u_j - u_i w_j + w_i w_j)
+     q_i  = (n m/2) <|v-w|^2 (v_i - w_i)>, expanded in the raw moments.
+   --------------------------------------------------------------------------------- */
+typedef struct {
+    double n, u[3], vv[3][3], v2v[2], v2;   /* density, means of v, v v, v^2 v, v^2 */
+    double cnt;
+} couette_dsmc__raw;
+
+/* raw means over layers [I0, I1) of a batch (b >= 0) or of all batches (b = -1) */
+static int couette_dsmc__raw_cells(const couette_dsmc *s, int sp, int b, int I0, int I1, couette_dsmc__raw *r)
+{
+    const couette_dsmc_config *c = &s->cfg;
+    double q[COUETTE_DSMC__NSAMP];
+    long S = 0, N = sp == 1 ? c->N1 : c->N2;
+    int bb, I, k;
+    for (k = 0; k < COUETTE_DSMC__NSAMP; ++k) q[k] = 0;
+    for (bb = b < 0 ? 0 : b; bb <= (b < 0 ? c->batches - 1 : b); ++bb) {
+        const double *base = COUETTE_DSMC__CPTR(s, s->off_samp, double) +
+                             ((size_t)bb * 2 + (sp == 2)) * (c->layers + 1) * COUETTE_DSMC__NSAMP;
+        S += s->samples[bb];
+        for (I = I0; I < I1; ++I)
+            for (k = 0; k < COUETTE_DSMC__NSAMP; ++k) q[k] += base[(size_t)I * COUETTE_DSMC__NSAMP + k];
+    }
+    if (S == 0 || q[0] <= 0) return 0;
+    r->cnt = q[0];
+    r->n = q[0] / S * c->layers / ((double)N * (I1 - I0));
+    r->u[0] = q[1] / q[0]; r->u[1] = q[2] / q[0]; r->u[2] = q[3] / q[0];
+    r->vv[0][0] = q[4] / q[0]; r->vv[1][1] = q[5] / q[0]; r->vv[2][2] = q[6] / q[0];
+    r->vv[0][1] = r->vv[1][0] = q[7] / q[0];
+    r->vv[0][2] = r->vv[2][0] = q[8] / q[0];
+    r->vv[1][2] = r->vv[2][1] = q[9] / q[0];
+    r->v2v[0] = q[10] / q[0]; r->v2v[1] = q[11] / q[0];
+    r->v2 = r->vv[0][0] + r->vv[1][1] + r->vv[2][2];
+    return 1;
+}
+
+/* pressure tensor and heat flux about reference velocity w (m2 v0^2, n-bar units) */
+static void couette_dsmc__central(const couette_dsmc__raw *r, double m, const double *w,
+                                  double P[3][3], double q[2], double *T, int d)
+{
+    int i, j;
+    double W2 = w[0] * w[0] + w[1] * w[1] + w[2] * w[2], uw = r->u[0] * w[0] + r->u[1] * w[1] + r->u[2] * w[2];
+    double c2 = r->v2 - 2.0 * uw + W2;       /* <|v - w|^2> */
+    for (i = 0; i < 3; ++i)
+        for (j = 0; j < 3; ++j)
+            P[i][j] = r->n * m * (r->vv[i][j] - w[i] * r->u[j] - r->u[i] * w[j] + w[i] * w[j]);
+    for (i = 0; i < 2; ++i) {
+        /* <|v-w|^2 (v_i - w_i)> = <v^2 v_i> - 2 w.<v v_i> + W2 u_i - w_i <|v - w|^2> ... */
+        double wvv = w[0] * r->vv[0][i] + w[1] * r->vv[1][i] + w[2] * r->vv[2][i];
+        double third = r->v2v[i] - 2.0 * wvv + W2 * r->u[i] - w[i] * c2;
+        q[i] = 0.5 * r->n * m * third;
+    }
+    *T = m * c2 / d;
+}
+
+COUETTE_DSMC_DEF int couette_dsmc_cells(const couette_dsmc *s, int group)
+{
+    if (!s || group < 1) return 0;
+    return (s->cfg.layers + group - 1) / group;
+}
+
+COUETTE_DSMC_DEF int couette_dsmc_profile(const couette_dsmc *s, int sp, int b, int group, couette_dsmc_cell *out)
+{
+    int nc, ic;
+    if (!s || !out || (sp != 1 && sp != 2) || group < 1 || b >= s->cfg.batches || b < -1) return COUETTE_DSMC_EINVAL;
+    nc = couette_dsmc_cells(s, group);
+    for (ic = 0; ic < nc; ++ic) {
+        int I0 = ic * group, I1 = I0 + group > s->cfg.layers ? s->cfg.layers : I0 + group;
+        couette_dsmc__raw r;
+        couette_dsmc_cell *o = out + ic;
+        double P[3][3], q[2], T;
+        COUETTE_DSMC_MEMSET(o, 0, sizeof *o);
+        o->y = -0.5 * s->cfg.L + 0.5 * (I0 + I1) * s->dy;
+        if (!couette_dsmc__raw_cells(s, sp, b, I0, I1, &r)) continue;
+        couette_dsmc__central(&r, s->m[sp], r.u, P, q, &T, s->cfg.d);
+        o->n = r.n;
+        o->ux = r.u[0]; o->uy = r.u[1]; o->uz = r.u[2];
+        o->T = T / COUETTE_DSMC__TW;
+        o->Pxx = P[0][0] / COUETTE_DSMC__TW; o->Pyy = P[1][1] / COUETTE_DSMC__TW;
+        o->Pzz = s->cfg.d == 3 ? P[2][2] / COUETTE_DSMC__TW : 0.0;
+        o->Pxy = P[0][1] / COUETTE_DSMC__TW;
+        o->qx = q[0] / COUETTE_DSMC__TW; o->qy = q[1] / COUETTE_DSMC__TW;
+    }
+    {
+        long S = 0;
+        int bb;
+        for (bb = b < 0 ? 0 : b; bb <= (b < 0 ? s->cfg.batches - 1 : b); ++bb) S += s->samples[bb];
+        return S > 0 ? COUETTE_DSMC_OK : COUETTE_DSMC_ESTATE;
+    }
+}
+
+COUETTE_DSMC_DEF int couette_dsmc_instant(const couette_dsmc *s, int sp, couette_dsmc_cell *out)
+{
+    int I;
+    if (!s || !out || (sp != 1 && sp != 2)) return COUETTE_DSMC_EINVAL;
+    for (I = 0; I < s->cfg.layers; ++I) {
+        double n, u[3], T;
+        couette_dsmc_cell *o = out + I;
+        COUETTE_DSMC_MEMSET(o, 0, sizeof *o);
+        o->y = -0.5 * s->cfg.L + (I + 0.5) * s->dy;
+        couette_dsmc__moments(s, sp, I, &n, u, &T);
+        o->n = n; o->ux = u[0]; o->uy = u[1]; o->uz = u[2];
+        o->T = T > 0 ? T / COUETTE_DSMC__TW : 0.0;
+    }
+    return COUETTE_DSMC_OK;
+}
+
+/* ---------------------------------------------------------------------------------
+   Bulk measurement.
+   --------------------------------------------------------------------------------- */
+static double couette_dsmc__poly_d1(const double c[5], double x) { return c[1] + x * (2 * c[2] + x * (3 * c[3] + x * 4 * c[4])); }
+static double couette_dsmc__poly_d2(const double c[5], double x) { return 2 * c[2] + x * (6 * c[3] + x * 12 * c[4]); }
+
+enum {
+    COUETTE_DSMC__A, COUETTE_DSMC__GAMMA, COUETTE_DSMC__CHI, COUETTE_DSMC__N1N2, COUETTE_DSMC__DU,
+    COUETTE_DSMC__ETA1, COUETTE_DSMC__N1, COUETTE_DSMC__M1, COUETTE_DSMC__LAMBDA1, COUETTE_DSMC__PHI1,
+    COUETTE_DSMC__ETA, COUETTE_DSMC__LAMBDA, COUETTE_DSMC__PHI, COUETTE_DSMC__ASPREAD, COUETTE_DSMC__GSPREAD,
+    COUETTE_DSMC__PSPREAD, COUETTE_DSMC__NQ
+};
+
+/* One layer of the bulk analysis (internal units: m2 = 1, v0 = 1, T_w = 1/2). */
+typedef struct {
+    double y, nu2, n2, ux, T2, p2, P2xy, q2x, q2y;      /* gas, about its own velocity */
+    double n1, T1, T1own, du, nu1, P1[4], q1x, q1y;     /* impurity, about the gas velocity */
+} couette_dsmc__bl;
+
+static int couette_dsmc__bulk_layer(const couette_dsmc *s, int b, int I, int with1, couette_dsmc__bl *o)
+{
+    const couette_dsmc_config *c = &s->cfg;
+    couette_dsmc__raw r2, r1;
+    double P[3][3], q[2];
+    int d = c->d;
+    if (!couette_dsmc__raw_cells(s, 2, b, I, I + 1, &r2)) return 0;
+    couette_dsmc__central(&r2, 1.0, r2.u, P, q, &o->T2, d);
+    o->y = -0.5 * c->L + (I + 0.5) * s->dy;
+    o->n2 = r2.n;
+    o->nu2 = r2.n * COUETTE_DSMC_SQRT(2.0 * o->T2);                 /* nu2 = (n2/n2-bar) sqrt(2 T2) */
+    o->ux = r2.u[0];
+    o->p2 = r2.n * o->T2;
+    o->P2xy = P[0][1]; o->q2x = q[0]; o->q2y = q[1];
+    if (!with1) return 1;
+    if (!couette_dsmc__raw_cells(s, 1, b, I, I + 1, &r1)) return 0;
+    {
+        double Po[3][3], qo[2], c1 = (1.0 + c->alpha12) / (1.0 + c->alpha22) *
+                                     (d == 3 ? 0.25 * (1 + c->omega) * (1 + c->omega) : 0.5 * (1 + c->omega));
+        double dx = r1.u[0] - r2.u[0], dyv = r1.u[1] - r2.u[1], dz = r1.u[2] - r2.u[2];
+        couette_dsmc__central(&r1, c->mu, r2.u, P, q, &o->T1, d);   /* T1, P1, q1 about u = u2 */
+        couette_dsmc__central(&r1, c->mu, r1.u, Po, qo, &o->T1own, d);
+        o->n1 = r1.n;
+        o->du = COUETTE_DSMC_SQRT(dx * dx + dyv * dyv + dz * dz);
+        o->nu1 = c1 * r2.n * COUETTE_DSMC_SQRT(o->T1own / c->mu + o->T2);     /* (5.1), as the stepper */
+        o->P1[0] = P[0][0]; o->P1[1] = P[1][1]; o->P1[2] = P[2][2]; o->P1[3] = P[0][1];
+        o->q1x = q[0]; o->q1y = q[1];
+    }
+    return 1;
+}
+
+/* All bulk quantities from batch b (-1: pooled), in four scans over the layers
+   (no per-layer storage): s(0); the scale of s in the bulk; the degree-4 fits of
+   u_2x(s), T_2(s); the coefficients. ok[k] = 0 where undefined (e.g. eta at a = 0). */
+static int couette_dsmc__bulk_values(const couette_dsmc *s, int b, double frac, double *v, int *ok, int *nbulk)
+{
+    const couette_dsmc_config *c = &s->cfg;
+    int M = c->layers, I, pass, nb = 0, d = c->d, k, with1 = c->N1 > 0;
+    double hb = 0.5 * frac * c->L, s0 = 0, smax = 0, uc[5], Tc[5];
+    double Nu[5][6], Nt[5][6];
+    double sum[32];
+    double amin = 1e300, amax = -1e300, gmin = 1e300, gmax = -1e300, pmin = 1e300, pmax = -1e300;
+    for (k = 0; k < COUETTE_DSMC__NQ; ++k) { v[k] = 0; ok[k] = 0; }
+    for (k = 0; k < 32; ++k) sum[k] = 0;
+    for (k = 0; k < 30; ++k) { Nu[k / 6][k % 6] = 0; Nt[k / 6][k % 6] = 0; }
+    for (pass = 0; pass < 4; ++pass) {
+        double sacc = 0;
+        nb = 0;
+        for (I = 0; I < M; ++I) {
+            couette_dsmc__bl L;
+            double sc, yc = -0.5 * c->L + (I + 0.5) * s->dy;
+            int inbulk = COUETTE_DSMC_FABS(yc) <= hb;
+            if (!couette_dsmc__bulk_layer(s, b, I, with1 && pass == 3 && inbulk, &L)) return COUETTE_DSMC_ESTATE;
+            /* s(y) = int_0^y nu2 dy', trapezoid-free: nu2 is constant over a layer */
+            if (pass == 0 && yc - 0.5 * s->dy < 0 && yc + 0.5 * s->dy >= 0) s0 = sacc + L.nu2 * (0.5 * s->dy - yc);
+            sc = sacc + 0.5 * L.nu2 * s->dy - s0;
+            sacc += L.nu2 * s->dy;
+            if (!inbulk || pass == 0) continue;
+            ++nb;
+            if (pass == 1) {
+                if (COUETTE_DSMC_FABS(sc) > smax) smax = COUETTE_DSMC_FABS(sc);
+            } else if (pass == 2) {                      /* normal equations of both fits */
+                double t = sc / smax, p[5];
+                int i, j;
+                p[0] = 1;
+                for (i = 1; i < 5; ++i) p[i] = p[i - 1] * t;
+                for (i = 0; i < 5; ++i) {
+                    for (j = 0; j < 5; ++j) { Nu[i][j] += p[i] * p[j]; Nt[i][j] += p[i] * p[j]; }
+                    Nu[i][5] += p[i] * L.ux;
+                    Nt[i][5] += p[i] * L.T2;
+                }
+            } else {
+                double al = couette_dsmc__poly_d1(uc, sc), gl = -0.5 * couette_dsmc__poly_d2(Tc, sc);
+                double dT = couette_dsmc__poly_d1(Tc, sc);   /* dT2/ds; dT2/dy = nu2 dT2/ds */
+                double g2 = 0.5 * (d + 2) * L.p2 * dT;      /* (d+2)/2 (p2/(m2 nu2)) dT2/dy */
+                sum[0] += al; sum[1] += gl; sum[2] += L.p2;
+                if (al < amin) amin = al;
+                if (al > amax) amax = al;
+                if (gl < gmin) gmin = gl;
+                if (gl > gmax) gmax = gl;
+                sum[3] += -L.P2xy / L.p2;                    /* eta a: P2xy = -eta p2 a (III.n4) */
+                sum[4] += L.q2x * g2; sum[5] += L.q2y * g2; sum[6] += g2 * g2;
+                if (L.p2 < pmin) pmin = L.p2;
+                if (L.p2 > pmax) pmax = L.p2;
+                if (with1) {
+                    double p1 = L.n1 * L.T1, n1T2 = L.n1 * L.T2;
+                    /* (III.28): q1 = -lambda1 (d+2)/2 n1 T2/(m1 nu1) dT2/dy, q1x = phi1 (same) */
+                    double g1 = 0.5 * (d + 2) * n1T2 / (c->mu * L.nu1) * L.nu2 * dT;
+                    sum[7] += L.T1 / L.T2;                   /* chi */
+                    sum[8] += L.n1 / L.n2;                   /* (n1/n1-bar)/(n2/n2-bar) */
+                    sum[9] += L.du;
+                    /* (III.26): P1xy = -eta1 (n1 T2/nu1) du2/dy = -eta1 n1 T2 (nu2/nu1) a */
+                    sum[10] += -L.P1[3] * L.nu1 / (n1T2 * L.nu2);
+                    sum[11] += (L.P1[0] - L.P1[1]) / p1;     /* N1 (III.27) */
+                    sum[12] += (L.P1[2] - L.P1[1]) / p1;     /* M1 */
+                    sum[13] += L.q1x * g1; sum[14] += L.q1y * g1; sum[15] += g1 * g1;
+                }
+            }
+        }
+        if (pass == 1 && (nb < 5 || !(smax > 0))) { *nbulk = nb; return COUETTE_DSMC_EINVAL; }
+        if (pass == 2) {
+            double A[5][6];
+            int i, j, r;
+            for (r = 0; r < 2; ++r) {
+                double *out = r ? Tc : uc;
+                for (i = 0; i < 5; ++i)
+                    for (j = 0; j < 6; ++j) A[i][j] = r ? Nt[i][j] : Nu[i][j];
+                for (i = 0; i < 5; ++i) {                /* Gauss-Jordan, partial pivoting */
+                    int piv = i;
+                    for (k = i + 1; k < 5; ++k) if (COUETTE_DSMC_FABS(A[k][i]) > COUETTE_DSMC_FABS(A[piv][i])) piv = k;
+                    if (A[piv][i] == 0) return COUETTE_DSMC_EINVAL;
+                    for (j = 0; j < 6; ++j) { double t = A[i][j]; A[i][j] = A[piv][j]; A[piv][j] = t; }
+                    for (k = 0; k < 5; ++k) {
+                        double f;
+                        if (k == i) continue;
+                        f = A[k][i] / A[i][i];
+                        for (j = i; j < 6; ++j) A[k][j] -= f * A[i][j];
+                    }
+                }
+                for (i = 0; i < 5; ++i) {                /* coefficients of s^i */
+                    double sc = 1;
+                    for (j = 0; j < i; ++j) sc *= smax;
+                    out[i] = A[i][5] / A[i][i] / sc;
+                }
+            }
+        }
+    }
+    *nbulk = nb;
+    {
+        double a = sum[0] / nb, pm = sum[2] / nb;
+        v[COUETTE_DSMC__A] = a; ok[COUETTE_DSMC__A] = 1;
+        v[COUETTE_DSMC__GAMMA] = sum[1] / nb; ok[COUETTE_DSMC__GAMMA] = 1;
+        v[COUETTE_DSMC__ASPREAD] = 0.5 * (amax - amin); ok[COUETTE_DSMC__ASPREAD] = 1;
+        v[COUETTE_DSMC__GSPREAD] = 0.5 * (gmax - gmin); ok[COUETTE_DSMC__GSPREAD] = 1;
+        v[COUETTE_DSMC__PSPREAD] = 0.5 * (pmax - pmin) / pm; ok[COUETTE_DSMC__PSPREAD] = 1;
+        if (a != 0) { v[COUETTE_DSMC__ETA] = sum[3] / nb / a; ok[COUETTE_DSMC__ETA] = 1; }
+        if (sum[6] > 0) {
+            v[COUETTE_DSMC__LAMBDA] = -sum[5] / sum[6]; ok[COUETTE_DSMC__LAMBDA] = 1;
+            v[COUETTE_DSMC__PHI] = sum[4] / sum[6]; ok[COUETTE_DSMC__PHI] = 1;
+        }
+        if (with1) {
+            v[COUETTE_DSMC__CHI] = sum[7] / nb; ok[COUETTE_DSMC__CHI] = 1;
+            v[COUETTE_DSMC__N1N2] = sum[8] / nb; ok[COUETTE_DSMC__N1N2] = 1;
+            v[COUETTE_DSMC__DU] = sum[9] / nb; ok[COUETTE_DSMC__DU] = 1;
+            if (a != 0) { v[COUETTE_DSMC__ETA1] = sum[10] / nb / a; ok[COUETTE_DSMC__ETA1] = 1; }
+            v[COUETTE_DSMC__N1] = sum[11] / nb; ok[COUETTE_DSMC__N1] = 1;
+            v[COUETTE_DSMC__M1] = d == 3 ? sum[12] / nb : 0.0; ok[COUETTE_DSMC__M1] = 1;
+            if (sum[15] > 0) {
+                v[COUETTE_DSMC__LAMBDA1] = -sum[14] / sum[15]; ok[COUETTE_DSMC__LAMBDA1] = 1;
+                v[COUETTE_DSMC__PHI1] = sum[13] / sum[15]; ok[COUETTE_DSMC__PHI1] = 1;
+            }
+        }
+    }
+    return COUETTE_DSMC_OK;
+}
+
+/* Pooled values, errors by batch means: err = sd(batch values)/sqrt(B). */
+COUETTE_DSMC_DEF int couette_dsmc_measure(const couette_dsmc *s, double frac, couette_dsmc_bulk *out)
+{
+    double v[COUETTE_DSMC__NQ], vb[COUETTE_DSMC__NQ], s1[COUETTE_DSMC__NQ], s2[COUETTE_DSMC__NQ];
+    int ok[COUETTE_DSMC__NQ], okb[COUETTE_DSMC__NQ], nok[COUETTE_DSMC__NQ], k, b, st, nb, nbatch = 0;
+    couette_dsmc_estimate *e[COUETTE_DSMC__NQ];
+    if (!s || !out || !(frac > 0 && frac <= 1)) return COUETTE_DSMC_EINVAL;
+    st = couette_dsmc__bulk_values(s, -1, frac, v, ok, &nb);
+    if (st != COUETTE_DSMC_OK) return st;
+    for (k = 0; k < COUETTE_DSMC__NQ; ++k) { s1[k] = s2[k] = 0; nok[k] = 0; }
+    for (b = 0; b < s->cfg.batches; ++b) {
+        int nbb;
+        if (s->samples[b] == 0 || (s->step < s->steps_total && b == (s->step - s->steps_transient) / s->steps_batch))
+            continue;                                         /* empty or unfinished batch */
+        if (couette_dsmc__bulk_values(s, b, frac, vb, okb, &nbb) != COUETTE_DSMC_OK) continue;
+        ++nbatch;
+        for (k = 0; k < COUETTE_DSMC__NQ; ++k)
+            if (okb[k]) { s1[k] += vb[k]; s2[k] += vb[k] * vb[k]; ++nok[k]; }
+    }
+    e[COUETTE_DSMC__A] = &out->a; e[COUETTE_DSMC__GAMMA] = &out->gamma; e[COUETTE_DSMC__CHI] = &out->chi;
+    e[COUETTE_DSMC__N1N2] = &out->n1_n2; e[COUETTE_DSMC__DU] = &out->u1_minus_u2;
+    e[COUETTE_DSMC__ETA1] = &out->eta1; e[COUETTE_DSMC__N1] = &out->N1; e[COUETTE_DSMC__M1] = &out->M1;
+    e[COUETTE_DSMC__LAMBDA1] = &out->lambda1; e[COUETTE_DSMC__PHI1] = &out->phi1;
+    e[COUETTE_DSMC__ETA] = &out->eta; e[COUETTE_DSMC__LAMBDA] = &out->lambda; e[COUETTE_DSMC__PHI] = &out->phi;
+    e[COUETTE_DSMC__ASPREAD] = &out->a_spread; e[COUETTE_DSMC__GSPREAD] = &out->gamma_spread;
+    e[COUETTE_DSMC__PSPREAD] = &out->p2_spread;
+    for (k = 0; k < COUETTE_DSMC__NQ; ++k) {
+        e[k]->value = ok[k] ? v[k] : 0.0;
+        e[k]->ok = ok[k];
+        if (ok[k] && nok[k] >= 2) {
+            double m = s1[k] / nok[k], var = (s2[k] - nok[k] * m * m) / (nok[k] - 1);
+            e[k]->err = var > 0 ? COUETTE_DSMC_SQRT(var / nok[k]) : 0.0;
+        } else {
+            e[k]->err = 0.0;
+        }
+    }
+    out->y_lo = -0.5 * frac * s->cfg.L;
+    out->y_hi = 0.5 * frac * s->cfg.L;
+    out->layers_used = nb;
+    out->batches_used = nbatch;
+    return COUETTE_DSMC_OK;
+}
+
+/* ---------------------------------------------------------------------------------
+   Checkpoints: the block, then a 64-bit checksum of it (a word-wise FNV-style hash;
+   it detects truncation and corruption, it is not cryptographic).
+   --------------------------------------------------------------------------------- */
+static uint64_t couette_dsmc__hash(const void *p, size_t n)
+{
+    const unsigned char *b = (const unsigned char *)p;
+    uint64_t h = 0xcbf29ce484222325ULL, w;
+    size_t i = 0;
+    for (; i + 8 <= n; i += 8) {
+        COUETTE_DSMC_MEMCPY(&w, b + i, 8);
+        h = (h ^ w) * 0x100000001b3ULL;
+        h ^= h >> 29;
+    }
+    for (; i < n; ++i) h = (h ^ b[i]) * 0x100000001b3ULL;
+    return h ^ (h >> 32);
+}
+
+COUETTE_DSMC_DEF size_t couette_dsmc_checkpoint_size(const couette_dsmc *s)
+{
+    return s ? (size_t)s->block_size + 8 : 0;
+}
+
+COUETTE_DSMC_DEF int couette_dsmc_checkpoint_save(const couette_dsmc *s, void *buf, size_t size)
+{
+    uint64_t h;
+    couette_dsmc *img = (couette_dsmc *)buf;
+    if (!s || !buf || size < couette_dsmc_checkpoint_size(s)) return COUETTE_DSMC_EINVAL;
+    COUETTE_DSMC_MEMCPY(buf, s, (size_t)s->block_size);
+    img->fill = 0;                       /* pointers mean nothing in a file */
+    img->fill_state = 0;
+    h = couette_dsmc__hash(buf, (size_t)s->block_size);
+    COUETTE_DSMC_MEMCPY((char *)buf + s->block_size, &h, 8);
+    return COUETTE_DSMC_OK;
+}
+
+static int couette_dsmc__check_image(const void *buf, size_t size)
+{
+    couette_dsmc hdr;
+    uint64_t h;
+    if (!buf || size < sizeof hdr + 8) return COUETTE_DSMC_EFORMAT;
+    COUETTE_DSMC_MEMCPY(&hdr, buf, sizeof hdr);
+    if (hdr.magic != COUETTE_DSMC__MAGIC || hdr.version != COUETTE_DSMC_FORMAT_VERSION) return COUETTE_DSMC_EFORMAT;
+    if (hdr.block_size + 8 != size) return COUETTE_DSMC_EFORMAT;
+    if (couette_dsmc_config_check(&hdr.cfg, 0, 0) != COUETTE_DSMC_OK) return COUETTE_DSMC_EFORMAT;
+    if (couette_dsmc__layout(&hdr.cfg, 0) != hdr.block_size) return COUETTE_DSMC_EFORMAT;
+    COUETTE_DSMC_MEMCPY(&h, (const char *)buf + hdr.block_size, 8);
+    if (h != couette_dsmc__hash(buf, (size_t)hdr.block_size)) return COUETTE_DSMC_EFORMAT;
+    return COUETTE_DSMC_OK;
+}
+
+COUETTE_DSMC_DEF int couette_dsmc_checkpoint_config(const void *buf, size_t size, couette_dsmc_config *c)
+{
+    int st = couette_dsmc__check_image(buf, size);
+    if (st != COUETTE_DSMC_OK) return st;
+    if (c) {
+        couette_dsmc hdr;
+        COUETTE_DSMC_MEMCPY(&hdr, buf, sizeof hdr);
+        *c = hdr.cfg;
+    }
+    return COUETTE_DSMC_OK;
+}
+
+COUETTE_DSMC_DEF int couette_dsmc_checkpoint_load(const void *buf, size_t size, void *mem, size_t memsize,
+                                                  couette_dsmc_fill_fn fill, void *fill_state, couette_dsmc **out)
+{
+    couette_dsmc *s;
+    int st = couette_dsmc__check_image(buf, size);
+    if (st != COUETTE_DSMC_OK) return st;
+    if (!mem || !out) return COUETTE_DSMC_EINVAL;
+    if (memsize + 8 < size) return COUETTE_DSMC_ENOMEM;
+    COUETTE_DSMC_MEMCPY(mem, buf, size - 8);
+    s = (couette_dsmc *)mem;
+    s->fill = fill;
+    s->fill_state = fill_state;
+    *out = s;
+    return COUETTE_DSMC_OK;
+}
+
+#endif /* COUETTE_DSMC__IMPLEMENTATION_DONE */
+#endif /* COUETTE_DSMC_IMPLEMENTATION */
+
+/*
+MIT License
+
+Copyright (c) 2026 the couette authors
+
+Permission is hereby granted, free of charge, to any person obtaining a copy of this
+software and associated documentation files (the "Software"), to deal in the Software
+without restriction, including without limitation the rights to use, copy, modify,
+merge, publish, distribute, sublicense, and/or sell copies of the Software, and to
+permit persons to whom the Software is furnished to do so, subject to the following
+conditions:
+
+The above copyright notice and this permission notice shall be included in all copies
+or substantial portions of the Software.
+
+THE SOFTWARE IS PROVIDED "AS IS", WITHOUT WARRANTY OF ANY KIND, EXPRESS OR IMPLIED,
+INCLUDING BUT NOT LIMITED TO THE WARRANTIES OF MERCHANTABILITY, FITNESS FOR A
+PARTICULAR PURPOSE AND NONINFRINGEMENT. IN NO EVENT SHALL THE AUTHORS OR COPYRIGHT
+HOLDERS BE LIABLE FOR ANY CLAIM, DAMAGES OR OTHER LIABILITY, WHETHER IN AN ACTION OF
+CONTRACT, TORT OR OTHERWISE, ARISING FROM, OUT OF OR IN CONNECTION WITH THE SOFTWARE OR
+THE USE OR OTHER DEALINGS IN THE SOFTWARE.
+*/

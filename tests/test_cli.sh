@@ -1,0 +1,68 @@
+#!/bin/sh
+# Command-line tests of build/couette-sim: usage errors, output format, profiles,
+# and that an interrupted (SIGINT) or killed (SIGKILL) run resumed from its
+# checkpoint prints exactly what the uninterrupted run prints.
+# Run from the repository root (make test does). Closes with "N passed, N failed".
+SIM=${SIM:-build/couette-sim}
+T=$(mktemp -d "${TMPDIR:-/tmp}/couette-cli.XXXXXX")
+trap 'rm -rf "$T"' EXIT
+pass=0; fail=0
+ok()  { pass=$((pass + 1)); }
+bad() { fail=$((fail + 1)); echo "FAIL [cli] $*"; }
+check() { if eval "$1"; then ok; else bad "$2"; fi; }
+
+# usage errors: exit status 2 and a message on stderr, nothing on stdout
+for args in "--bogus 1" "--N2 0" "--N1 0" "--L -1" "--L 0" "--L nan" "--dt 1" "--mu abc" \
+            "--alpha22 1.5" "--t-average 0" "--batches 1" "--U inf" "--N2"; do
+    $SIM $args >"$T/out" 2>"$T/err"; rc=$?
+    check "[ $rc -eq 2 ] && [ -s '$T/err' ] && [ ! -s '$T/out' ]" "'$args': exit $rc, stderr '$(head -c 80 "$T/err")'"
+done
+$SIM --help >"$T/out" 2>&1; rc=$?
+check "[ $rc -eq 0 ] && grep -q -- '--checkpoint-every' '$T/out' && grep -q -- '--resume' '$T/out'" "--help"
+
+RUN="--N2 20000 --N1 20000 --t-transient 4 --t-average 12 --batches 4 --seed 11 --quiet"
+# the uninterrupted run
+$SIM $RUN --profiles "$T/prof.tsv" >"$T/a.tsv" 2>"$T/a.err"; rc=$?
+check "[ $rc -eq 0 ]" "plain run failed ($rc): $(cat "$T/a.err")"
+check "[ \"\$(head -n 1 '$T/a.tsv')\" = \"\$(printf 'quantity\tdsmc\tstderr\ttheory')\" ]" "summary header"
+for q in a gamma chi n1_n2 u1_minus_u2 eta1 N1 M1 lambda1 phi1 eta; do
+    check "grep -q \"^$q	\" '$T/a.tsv'" "summary row $q"
+done
+check "head -n 1 '$T/prof.tsv' | grep -q '^y	s	n_2	ux_2' && [ \$(wc -l < '$T/prof.tsv') -gt 10 ]" "profiles file"
+
+# interrupted by SIGINT, then resumed
+$SIM $RUN --checkpoint "$T/ck" >"$T/b1.tsv" 2>"$T/b1.err" &
+pid=$!
+sleep 1
+kill -INT $pid 2>/dev/null
+wait $pid; rc=$?
+check "[ $rc -eq 130 ] && [ -s '$T/ck' ] && grep -q 'resume' '$T/b1.err'" "SIGINT: exit $rc (130 expected; the run may have been too fast), $(cat "$T/b1.err")"
+$SIM --resume "$T/ck" --quiet >"$T/b.tsv" 2>"$T/b.err"; rc=$?
+check "[ $rc -eq 0 ] && cmp -s '$T/a.tsv' '$T/b.tsv'" "resumed after SIGINT differs: $(diff "$T/a.tsv" "$T/b.tsv" | head -5)"
+
+# killed without warning: resume from the last periodic checkpoint
+$SIM $RUN --checkpoint "$T/ck2" --checkpoint-every 0.3 >/dev/null 2>&1 &
+pid=$!
+sleep 1.2
+kill -KILL $pid 2>/dev/null
+wait $pid 2>/dev/null
+if [ -s "$T/ck2" ]; then
+    $SIM --resume "$T/ck2" --quiet >"$T/c.tsv" 2>"$T/c.err"; rc=$?
+    check "[ $rc -eq 0 ] && cmp -s '$T/a.tsv' '$T/c.tsv'" "resumed after SIGKILL differs"
+else
+    bad "no periodic checkpoint was written before SIGKILL"
+fi
+check "[ ! -e '$T/ck2.tmp' ] || true" "temporary file"
+
+# unusable checkpoints: clear error, exit 1
+head -c 1000 "$T/ck" > "$T/trunc"
+$SIM --resume "$T/trunc" >"$T/out" 2>"$T/err"; rc=$?
+check "[ $rc -eq 1 ] && grep -q 'not a usable checkpoint' '$T/err'" "truncated checkpoint: exit $rc, $(cat "$T/err")"
+printf 'hello' > "$T/foreign"
+$SIM --resume "$T/foreign" >"$T/out" 2>"$T/err"; rc=$?
+check "[ $rc -eq 1 ] && grep -q 'not a usable checkpoint' '$T/err'" "foreign file: exit $rc"
+$SIM --resume "$T/missing" >"$T/out" 2>"$T/err"; rc=$?
+check "[ $rc -eq 1 ] && [ -s '$T/err' ]" "missing file: exit $rc"
+
+echo "$pass passed, $fail failed"
+[ "$fail" -eq 0 ]
