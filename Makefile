@@ -54,7 +54,7 @@ test: $(TESTS) $(B)/couette-sim
 	@sh tests/run_all.sh $(TESTS)
 
 # ---- benchmarks and reports ----
-$(B)/bench: tests/bench.c tests/bench_baseline.h $(HDR) | $(B)
+$(B)/bench: tests/bench.c tests/bench_baseline.h $(HDR) $(DHDR) | $(B)
 	$(CC) -O2 -std=c99 -Wall -Wextra -o $@ $< $(LDLIBS)
 bench: $(B)/bench
 	@$(B)/bench
@@ -64,10 +64,13 @@ $(B)/accuracy: tests/accuracy.c $(HDR) $(TESTHDR) | $(B)
 accuracy: $(B)/accuracy
 	@$(B)/accuracy
 
-# theory part of the demo (the DSMC comparison is added with couette_dsmc.h)
-demo: $(B)/coefficients
-	@echo "Hydrodynamic solution for the paper's Fig. 3 system (alpha = 0.9, mu = 2, omega = 1, d = 3):"
-	@$(B)/coefficients --d 3 --alpha22 0.9 --mu 2 --omega 1 --info --a 0.2,0.2875543426902122,0.5,1,2,4 | cut -f1,3-10
+# the main job: the paper's Fig. 3 system (alpha = 0.9, mu = 2, omega = 1, L = 3.25,
+# U = 10), DSMC in the bulk next to the theory at the measured shear rate (~1 minute)
+demo: $(B)/couette-sim
+	@echo "DSMC of the paper's Fig. 3 system (alpha = 0.9, mu = 2, omega = 1, L = 3.25, U = 10):"
+	@$(B)/couette-sim --alpha22 0.9 --mu 2 --omega 1 --L 3.25 --U 10 --N2 50000 --N1 50000 \
+	    --t-transient 20 --t-average 100 --batches 10 --profiles $(B)/demo_profiles.tsv
+	@echo "(profiles in $(B)/demo_profiles.tsv)"
 
 # ---- regeneration (needs python3 with mpmath; not needed to build or test) ----
 tables:

@@ -602,7 +602,7 @@ static COUETTE_DSMC__COLD double couette_dsmc__wall_cold(couette_dsmc *s, int sp
    random numbers are needed only at the ~nu dt N relaxations, not per particle.
    Layer arrays have M + 1 entries so that y = +L/2 needs no clamping.
    --------------------------------------------------------------------------------- */
-static void couette_dsmc__pass(couette_dsmc *s, int sp, double *samp)
+static void couette_dsmc__pass_body(couette_dsmc *s, int sp, double *samp, const int sampling)
 {
     const couette_dsmc_config *c = &s->cfg;
     const long n = sp == 1 ? c->N1 : c->N2;
@@ -633,7 +633,7 @@ static void couette_dsmc__pass(couette_dsmc *s, int sp, double *samp)
         v = L->f * v + L->gy;
         w = L->f * w + L->gz;
         yn = y + v * dt;
-        if (yn > h || yn < -h) {
+        if (COUETTE_DSMC_FABS(yn) > h) {
             double t[3];
             t[0] = x; t[1] = v; t[2] = w;
             yn = couette_dsmc__wall_cold(s, sp, y, t, t + 1, t + 2);
@@ -642,7 +642,7 @@ static void couette_dsmc__pass(couette_dsmc *s, int sp, double *samp)
         Y[k] = yn; VX[k] = x; VY[k] = v; VZ[k] = w;
         a = acc + COUETTE_DSMC__ACC * (int)((yn + h) * inv_dy);
         a[0] += 1.0; a[1] += x; a[2] += v; a[3] += w; a[4] += x * x + v * v + w * w;
-        if (samp) {
+        if (sampling) {
             double *q = samp + COUETTE_DSMC__NSAMP * (int)((yn + h) * inv_dy), v2 = x * x + v * v + w * w;
             q[0] += 1.0; q[1] += x; q[2] += v; q[3] += w;
             q[4] += x * x; q[5] += v * v; q[6] += w * w;
@@ -658,12 +658,19 @@ static void couette_dsmc__pass(couette_dsmc *s, int sp, double *samp)
             acc[COUETTE_DSMC__ACC * (M - 1) + j] += acc[COUETTE_DSMC__ACC * M + j];
             acc[COUETTE_DSMC__ACC * M + j] = 0.0;
         }
-        if (samp)
+        if (sampling)
             for (j = 0; j < COUETTE_DSMC__NSAMP; ++j) {
                 samp[COUETTE_DSMC__NSAMP * (M - 1) + j] += samp[COUETTE_DSMC__NSAMP * M + j];
                 samp[COUETTE_DSMC__NSAMP * M + j] = 0.0;
             }
     }
+}
+
+/* two instances of the loop, with and without sampling (a constant flag after inlining) */
+static void couette_dsmc__pass(couette_dsmc *s, int sp, double *samp)
+{
+    if (samp) couette_dsmc__pass_body(s, sp, samp, 1);
+    else couette_dsmc__pass_body(s, sp, 0, 0);
 }
 
 /* moments of the initial (or loaded) particles, without moving them */

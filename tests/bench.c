@@ -1,10 +1,13 @@
-/* make bench: throughput of couette.h (and, from issue 3 on, of couette_dsmc.h).
+/* make bench: throughput of couette.h and of the couette_dsmc.h stepper.
    Times are the best of several repetitions (CLOCK_MONOTONIC), one core. */
 #define _POSIX_C_SOURCE 199309L
 #define COUETTE_IMPLEMENTATION
 #include "../couette.h"
+#define COUETTE_DSMC_IMPLEMENTATION
+#include "../couette_dsmc.h"
 #include "bench_baseline.h"
 #include <stdio.h>
+#include <stdlib.h>
 #include <time.h>
 
 static double now(void)
@@ -29,6 +32,52 @@ static volatile double sink;
         }                                                            \
         (out) = best_ / (n);                                         \
     } while (0)
+
+/* The kinetic-model stepper next to a loop that only streams the same particle
+   arrays (y, vx, vy, vz: read and written once per step), the memory limit. */
+static void bench_dsmc(double *acc)
+{
+    long sizes[2] = {400000, 4000000};
+    int i;
+    printf("\ncouette_dsmc.h %s, kinetic model, the Fig. 3 system (L = 3.25, 163 layers, dt = 0.003)\n",
+           COUETTE_DSMC_VERSION_STRING);
+    for (i = 0; i < 2; ++i) {
+        couette_dsmc_config c;
+        couette_dsmc *sim;
+        size_t bytes, bytes0;
+        void *mem;
+        long N = sizes[i], k, steps = (long)(4e8 / N);
+        double t, ts, *y, *vx, *vy, *vz, f = 0.999999, dt = 3e-3;
+        couette_dsmc_config_default(&c);
+        c.N2 = N / 2; c.N1 = N - N / 2;
+        c.t_transient = 1e6; c.t_average = 1; c.batches = 2;
+        bytes = couette_dsmc_memory_size(&c);
+        c.N2 = c.N1 = 1;
+        bytes0 = couette_dsmc_memory_size(&c);
+        c.N2 = N / 2; c.N1 = N - N / 2;
+        mem = malloc(bytes);
+        if (!mem || couette_dsmc_init(mem, bytes, &c, 0, 0, &sim) != COUETTE_DSMC_OK) { free(mem); return; }
+        couette_dsmc_advance(sim, 50);                        /* leave the initial state */
+        BEST_OF(5, 1, { couette_dsmc_advance(sim, steps); }, t);
+        t /= (double)steps * N;
+        /* the streaming loop over arrays of the same size */
+        y = malloc(sizeof(double) * N); vx = malloc(sizeof(double) * N);
+        vy = malloc(sizeof(double) * N); vz = malloc(sizeof(double) * N);
+        for (k = 0; k < N; ++k) { y[k] = 0; vx[k] = vy[k] = vz[k] = 1e-3 * (k % 7); }
+        BEST_OF(5, 1, {
+            long st;
+            for (st = 0; st < steps; ++st)
+                for (k = 0; k < N; ++k) { y[k] += vy[k] * dt; vx[k] *= f; vy[k] *= f; vz[k] *= f; }
+        }, ts);
+        ts /= (double)steps * N;
+        *acc += y[N / 2];
+        printf("  N = %.0e: %6.2f ns/particle-step = %.2e particle-steps/s;  streaming loop %5.2f ns "
+               "(ratio %.1f);  %.1f bytes/particle\n", (double)N, 1e9 * t, 1 / t, 1e9 * ts, t / ts,
+               (double)(bytes - bytes0) / (N - 2));
+        free(y); free(vx); free(vy); free(vz);
+        free(mem);
+    }
+}
 
 int main(void)
 {
@@ -74,6 +123,7 @@ int main(void)
         printf("  accuracy there: baseline chi %.3g, eta1 %.3g relative to couette.h\n",
                fabs(chi / m.chi - 1), fabs(eta1 / m.eta1 - 1));
     }
+    bench_dsmc(&acc);
     sink = acc;
     return 0;
 }
