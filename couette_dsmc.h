@@ -37,7 +37,11 @@
      * relaxation: every particle, with probability 1 - exp(-nu_i dt) (nu_i of its
        layer, nu_i = (1+alpha_i2)/2 nu_i2, (5.1)), takes a velocity drawn from the
        reference Maxwellian f_i2 of (4.12): centred at u_i2 (4.16), temperature T_i2
-       (4.18), the particle's own mass; u1 = u2 is not assumed;
+       (4.18), the particle's own mass; u1 = u2 is not assumed. The centre is an
+       estimate from the layer's N particles; its variance (T/(mN) per component) is
+       subtracted from the drawn one, which makes the expected energy after
+       relaxation exact (otherwise layers of few particles heat spuriously, at a
+       relative rate nu/N, and hot rarefied regions run away);
      * drag (MC2): v -> u_i + exp(-zeta_i2 dt/2)(v - u_i), zeta_i2 from (4.1) with its
        (u_i - u_j)^2 term;
      * free flight y -> y + v_y dt; a particle that reaches a wall is re-emitted by
@@ -485,6 +489,18 @@ static void couette_dsmc__moments(const couette_dsmc *s, int sp, int I, double *
     }
 }
 
+/* 1/N of a layer's particle count (0 for N < 2, where the fields fall back) */
+static double couette_dsmc__inv_count(const couette_dsmc *s, int sp, int I)
+{
+    double cnt = COUETTE_DSMC__CPTR(s, s->off_acc[sp], double)[COUETTE_DSMC__ACC * I];
+    return cnt >= 2 ? 1.0 / cnt : 0.0;
+}
+
+static double couette_dsmc__keep(const couette_dsmc *s, int sp, int I)
+{
+    return 1.0 - couette_dsmc__inv_count(s, sp, I);
+}
+
 static void couette_dsmc__fields(couette_dsmc *s)
 {
     const couette_dsmc_config *c = &s->cfg;
@@ -506,7 +522,10 @@ static void couette_dsmc__fields(couette_dsmc *s)
         g[I].gx = (1.0 - g[I].f) * u2[0]; g[I].gy = (1.0 - g[I].f) * u2[1]; g[I].gz = (1.0 - g[I].f) * u2[2];
         g[I].lam = nu * dt;
         gr[I].rx = u2[0]; gr[I].ry = u2[1]; gr[I].rz = u2[2];
-        gr[I].sr = COUETTE_DSMC_SQRT(T2);       /* m2 = 1 */
+        /* the centre u2 is estimated from N2 particles: its variance T2/N2 (per
+           component) is taken off the draw, so that relaxation conserves the expected
+           energy exactly; without this it heats at a relative rate nu2/N2 per layer */
+        gr[I].sr = COUETTE_DSMC_SQRT(T2 * couette_dsmc__keep(s, 2, I));   /* m2 = 1 */
         if (c->N1 == 0) continue;
         couette_dsmc__moments(s, 1, I, &n1, u1, &T1);
         if (T1 < 0) { u1[0] = u2[0]; u1[1] = u2[1]; u1[2] = u2[2]; T1 = T2; }
@@ -521,8 +540,11 @@ static void couette_dsmc__fields(couette_dsmc *s)
         ir[I].rz = (mu * u1[2] + u2[2]) / (1.0 + mu);
         {
             double T12 = T1 + 2.0 * mu / mp2 * (T2 - T1 + du2 / (2.0 * d) * (1.0 + (T2 - T1) / (T1 / mu + T2)));
-            if (!(T12 > 1e-12)) T12 = 1e-12;
-            ir[I].sr = COUETTE_DSMC_SQRT(T12 / mu);
+            /* variance of the estimated centre u12 = (mu u1 + u2)/(1+mu), per component */
+            double vc = (mu * T1 * couette_dsmc__inv_count(s, 1, I) + T2 * couette_dsmc__inv_count(s, 2, I)) / mp2;
+            double sr2 = T12 / mu - vc;
+            if (!(sr2 > 1e-12)) sr2 = 1e-12;
+            ir[I].sr = COUETTE_DSMC_SQRT(sr2);
         }
         (void)n1;
     }
