@@ -47,7 +47,13 @@
      * free flight y -> y + v_y dt; a particle that reaches a wall is re-emitted by
        Maxwell's diffuse law at T_w with the wall velocity +-U/2 (normal component
        from the Rayleigh law) and flies the rest of the step.
-   The steady state is reached from total equilibrium at T_w.
+   The steady state is reached from total equilibrium at T_w (or, optionally, from
+   equilibrium plus a linear shear profile).
+
+   BOLTZMANN MODE (model = COUETTE_DSMC_BOLTZMANN, d = 3): the same walls, layers,
+   measurement and checkpoints, with the inelastic Boltzmann operator (2.2)-(2.3) for
+   the gas and the Boltzmann-Lorentz one for the impurity, by Bird's no-time-counter
+   scheme in the layers (see couette_dsmc__collide).
 
    MEASUREMENT: after t_transient the layer moments are accumulated every
    `sample_every` steps into `batches` consecutive batches. couette_dsmc_measure()
@@ -100,7 +106,7 @@ typedef void (*couette_dsmc_fill_fn)(void *state, uint64_t *buf, size_t n);
 
 typedef struct {
     int d;                 /* 2 (disks) or 3 (spheres) */
-    int model;             /* COUETTE_DSMC_KINETIC */
+    int model;             /* COUETTE_DSMC_KINETIC (the paper's model) or COUETTE_DSMC_BOLTZMANN */
     int boundary;          /* COUETTE_DSMC_WALLS, or COUETTE_DSMC_PERIODIC (no walls, U = 0) */
     double alpha22, alpha12, mu, omega;   /* as in couette.h */
     double L;              /* wall separation, in l-bar */
@@ -113,6 +119,8 @@ typedef struct {
     int batches;
     int sample_every;      /* steps between samples of the time averages */
     uint64_t seed;         /* seed of the built-in generator */
+    int start_sheared;     /* 0: total equilibrium at T_w (the paper); 1: the same plus
+                              u_x = U y/L (reaches the steady state sooner) */
 } couette_dsmc_config;
 
 /* The paper's Fig. 3 system: d = 3, alpha = 0.9, mu = 2, omega = 1, L = 3.25, U = 10,
@@ -138,6 +146,8 @@ COUETTE_DSMC_DEF long couette_dsmc_step_count(const couette_dsmc *sim);
 COUETTE_DSMC_DEF long couette_dsmc_total_steps(const couette_dsmc *sim);
 COUETTE_DSMC_DEF double couette_dsmc_time(const couette_dsmc *sim);
 COUETTE_DSMC_DEF const couette_dsmc_config *couette_dsmc_get_config(const couette_dsmc *sim);
+/* Boltzmann mode: collisions so far, gas-gas and impurity-gas (0 in the kinetic mode). */
+COUETTE_DSMC_DEF void couette_dsmc_collisions(const couette_dsmc *sim, uint64_t *gas_gas, uint64_t *impurity_gas);
 
 /* Read access to the particles of species 2 (gas) or 1 (impurity): arrays of n
    doubles (vz unused for d = 2). Positions y in [-L/2, L/2]. */
@@ -166,7 +176,7 @@ typedef struct {
     couette_dsmc_estimate eta1, N1, M1, lambda1, phi1;
     couette_dsmc_estimate eta, lambda, phi;         /* the gas's own */
     couette_dsmc_estimate a_spread, gamma_spread;   /* half range of a(s), gamma(s) in the bulk */
-    couette_dsmc_estimate p2_spread;                /* half range of p2/<p2> in the bulk */
+    couette_dsmc_estimate p2_spread, p1_spread;     /* half range of p_i/<p_i> over the bulk's layers */
     double y_lo, y_hi;                              /* the bulk */
     int layers_used, batches_used;
 } couette_dsmc_bulk;
@@ -268,6 +278,12 @@ struct couette_dsmc {
     size_t off_acc[3];             /* per-step moments: [layers][ACC] */
     size_t off_samp;               /* sampled moments: [batch][species 0..1][layers][NSAMP] */
     size_t off_rng;                /* uint64_t[NRNG] */
+    /* Boltzmann mode only (0 otherwise) */
+    size_t off_idx[3];             /* int32 particle indices sorted by cell */
+    size_t off_start[3];           /* int32 first index of each cell, [layers + 2] */
+    size_t off_gmax;               /* double running max of g per cell: [2][layers + 1] */
+    uint64_t ncoll[3];             /* collisions: [2] gas-gas, [1] impurity-gas */
+    uint64_t ncand[3];             /* candidate pairs */
     couette_dsmc_fill_fn fill;
     void *fill_state;
 };
@@ -393,7 +409,12 @@ COUETTE_DSMC_DEF int couette_dsmc_config_check(const couette_dsmc_config *c, cha
     double vmax, mmin;
     if (!c) return couette_dsmc__fail(msg, len, "no configuration");
     if (c->d != 2 && c->d != 3) return couette_dsmc__fail(msg, len, "d must be 2 or 3");
-    if (c->model != COUETTE_DSMC_KINETIC) return couette_dsmc__fail(msg, len, "unknown model");
+    if (c->model != COUETTE_DSMC_KINETIC && c->model != COUETTE_DSMC_BOLTZMANN)
+        return couette_dsmc__fail(msg, len, "unknown model");
+    if (c->model == COUETTE_DSMC_BOLTZMANN && c->d != 3)
+        return couette_dsmc__fail(msg, len, "the Boltzmann mode is for d = 3 (hard spheres)");
+    if (c->model == COUETTE_DSMC_BOLTZMANN && (c->N1 > 2147483647L || c->N2 > 2147483647L))
+        return couette_dsmc__fail(msg, len, "too many particles for the Boltzmann mode's cell lists");
     if (c->boundary != COUETTE_DSMC_WALLS && c->boundary != COUETTE_DSMC_PERIODIC)
         return couette_dsmc__fail(msg, len, "unknown boundary");
     if (!(c->alpha22 > 0 && c->alpha22 <= 1)) return couette_dsmc__fail(msg, len, "alpha22 must be in (0, 1]");
@@ -424,6 +445,7 @@ COUETTE_DSMC_DEF int couette_dsmc_config_check(const couette_dsmc_config *c, cha
         return couette_dsmc__fail(msg, len, "too many steps");
     if (c->batches < 1 || c->batches > 64) return couette_dsmc__fail(msg, len, "batches must be in [1, 64]");
     if (c->sample_every < 1) return couette_dsmc__fail(msg, len, "sample_every must be >= 1");
+    if (c->start_sheared != 0 && c->start_sheared != 1) return couette_dsmc__fail(msg, len, "start_sheared must be 0 or 1");
     return COUETTE_DSMC_OK;
 }
 
@@ -454,6 +476,17 @@ static size_t couette_dsmc__layout(const couette_dsmc_config *c, couette_dsmc *s
     off += couette_dsmc__round((size_t)c->batches * 2 * M * COUETTE_DSMC__NSAMP * sizeof(double));
     if (s) s->off_rng = off;
     off += couette_dsmc__round(COUETTE_DSMC__NRNG * sizeof(uint64_t));
+    if (c->model == COUETTE_DSMC_BOLTZMANN) {
+        for (sp = 1; sp <= 2; ++sp) {
+            size_t n = (size_t)(sp == 1 ? c->N1 : c->N2);
+            if (s) s->off_idx[sp] = off;
+            off += couette_dsmc__round(n * sizeof(int32_t));
+            if (s) s->off_start[sp] = off;
+            off += couette_dsmc__round((M + 1) * sizeof(int32_t));
+        }
+        if (s) s->off_gmax = off;
+        off += couette_dsmc__round(2 * M * sizeof(double));
+    }
     return off;
 }
 
@@ -504,6 +537,18 @@ static double couette_dsmc__keep(const couette_dsmc *s, int sp, int I)
 static void couette_dsmc__fields(couette_dsmc *s)
 {
     const couette_dsmc_config *c = &s->cfg;
+    if (c->model == COUETTE_DSMC_BOLTZMANN) {     /* free flight between collisions */
+        int sp, I;
+        for (sp = 1; sp <= 2; ++sp) {
+            couette_dsmc__lay *F = COUETTE_DSMC__PTR(s, s->off_lay[sp], couette_dsmc__lay);
+            for (I = 0; I <= c->layers; ++I) {
+                F[I].f = 1.0;
+                F[I].gx = F[I].gy = F[I].gz = 0.0;
+                F[I].lam = 0.0;
+            }
+        }
+        return;
+    }
     couette_dsmc__lay *g = COUETTE_DSMC__PTR(s, s->off_lay[2], couette_dsmc__lay);
     couette_dsmc__lay *im = COUETTE_DSMC__PTR(s, s->off_lay[1], couette_dsmc__lay);
     couette_dsmc__ref *gr = COUETTE_DSMC__PTR(s, s->off_ref[2], couette_dsmc__ref);
@@ -713,6 +758,168 @@ static void couette_dsmc__accumulate(couette_dsmc *s, int sp)
     }
 }
 
+/* ---------------------------------------------------------------------------------
+   Boltzmann mode: inelastic hard spheres (2.2)-(2.3) for the gas, Boltzmann-Lorentz
+   for the impurity. After free flight, Bird's no-time-counter scheme in each layer
+   (the layers are the collision cells: dy = L/M, 0.02 l-bar by default, a small
+   fraction of the mean free path):
+     gas-gas: N_c = N(N-1)/2 * F_N pi sigma2^2 g_max dt / V candidate pairs, each
+       accepted with probability g/g_max (g_max: running maximum per cell), so that
+       the collision rate is the hard-sphere one;
+     impurity-gas: N_c = N1 N2 * F_N pi sigma12^2 g_max dt / V pairs (F_N, V: the gas's
+       weight and the cell volume), sigma12 = (sigma1 + sigma2)/2; only the impurity
+       changes (tracer limit); impurities never collide with each other.
+   Units: the paper's l-bar fixes n2-bar sigma2^2 = 3/(4(1+alpha22) sqrt(2 pi)) (l-bar
+   = 1), so F_N pi sigma2^2 / V = pi n2-bar sigma2^2 M/N2. With that choice the
+   Maxwellian hard-sphere cooling rate is exactly the kinetic model's zeta* nu2.
+   Collision: the unit vector sigma along the line of centres has density
+   proportional to (sigma . g) on the half sphere sigma . g > 0, i.e. cos(theta) =
+   sqrt(U); then (direct form of 2.3) v1 -> v1 - mu_ji (1+alpha)(sigma.g) sigma,
+   v2 -> v2 + mu_ij (1+alpha)(sigma.g) sigma: momentum exactly conserved, the energy
+   lost is (1 - alpha^2) times the normal relative kinetic energy.
+   --------------------------------------------------------------------------------- */
+static double couette_dsmc__nsigma2(const couette_dsmc_config *c)
+{
+    return 3.0 / (4.0 * (1.0 + c->alpha22) * COUETTE_DSMC_SQRT(COUETTE_DSMC__TWOPI));
+}
+
+/* uniform integer in [0, n), n < 2^32 */
+static uint32_t couette_dsmc__index(couette_dsmc *s, uint32_t n)
+{
+    return (uint32_t)(((couette_dsmc__u64(s) >> 32) * (uint64_t)n) >> 32);
+}
+
+/* counting sort of the particle indices of species sp by layer */
+static void couette_dsmc__cells(couette_dsmc *s, int sp)
+{
+    const couette_dsmc_config *c = &s->cfg;
+    long n = sp == 1 ? c->N1 : c->N2, k;
+    int M = c->layers, I;
+    const double *Y = COUETTE_DSMC__CPTR(s, s->off_p[sp][0], double);
+    const double *acc = COUETTE_DSMC__CPTR(s, s->off_acc[sp], double);
+    int32_t *idx = COUETTE_DSMC__PTR(s, s->off_idx[sp], int32_t);
+    int32_t *start = COUETTE_DSMC__PTR(s, s->off_start[sp], int32_t);
+    int32_t *cur = COUETTE_DSMC__PTR(s, s->off_start[sp], int32_t) + 0;
+    double h = 0.5 * c->L, inv_dy = 1.0 / s->dy;
+    start[0] = 0;
+    for (I = 0; I < M; ++I) start[I + 1] = start[I] + (int32_t)acc[COUETTE_DSMC__ACC * I];
+    /* the start array doubles as the fill cursor: shift, fill, shift back */
+    for (I = M; I > 0; --I) cur[I] = start[I - 1];
+    cur[0] = 0;
+    for (k = 0; k < n; ++k) {
+        int J = (int)((Y[k] + h) * inv_dy);
+        if (J >= M) J = M - 1;
+        idx[cur[J + 1]++] = (int32_t)k;
+    }
+    /* now cur[I + 1] = end of cell I = start[I + 1] */
+}
+
+/* sigma . g and sigma for a hard-sphere collision with relative velocity g */
+static double couette_dsmc__normal_dir(couette_dsmc *s, const double g[3], double gn, double e[3])
+{
+    double ct = COUETTE_DSMC_SQRT(couette_dsmc__uniform(s)), st = COUETTE_DSMC_SQRT(1.0 - ct * ct);
+    double ph = COUETTE_DSMC__TWOPI * couette_dsmc__uniform(s), cp = COUETTE_DSMC_COS(ph), sn = COUETTE_DSMC_SIN(ph);
+    double gx = g[0] / gn, gy = g[1] / gn, gz = g[2] / gn, a[3], b[3], t;
+    /* an orthonormal pair a, b perpendicular to g-hat */
+    if (COUETTE_DSMC_FABS(gx) < 0.9) { a[0] = 0; a[1] = gz; a[2] = -gy; }
+    else { a[0] = -gz; a[1] = 0; a[2] = gx; }
+    t = COUETTE_DSMC_SQRT(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
+    a[0] /= t; a[1] /= t; a[2] /= t;
+    b[0] = gy * a[2] - gz * a[1]; b[1] = gz * a[0] - gx * a[2]; b[2] = gx * a[1] - gy * a[0];
+    e[0] = ct * gx + st * (cp * a[0] + sn * b[0]);
+    e[1] = ct * gy + st * (cp * a[1] + sn * b[1]);
+    e[2] = ct * gz + st * (cp * a[2] + sn * b[2]);
+    return ct * gn;
+}
+
+/* eq. (2.3), direct form, one partner: v -> v + k sigma, with k = -mu_ji (1 + alpha)
+   (sigma . g) for particle i and +mu_ij (1 + alpha)(sigma . g) for j (g = v_i - v_j,
+   mu_ij = m_i/(m_i + m_j)) */
+static void couette_dsmc__kick(double *vx, double *vy, double *vz, const double e[3], double k)
+{
+    *vx += k * e[0]; *vy += k * e[1]; *vz += k * e[2];
+}
+
+static void couette_dsmc__collide(couette_dsmc *s)
+{
+    const couette_dsmc_config *c = &s->cfg;
+    int M = c->layers, I;
+    double *gm = COUETTE_DSMC__PTR(s, s->off_gmax, double);
+    double ns2 = couette_dsmc__nsigma2(c), pi = 0.5 * COUETTE_DSMC__TWOPI;
+    double K22 = pi * ns2 * M / (double)c->N2 * c->dt;
+    double K12 = K22 * 0.25 * (1.0 + c->omega) * (1.0 + c->omega);
+    double f22 = 0.5 * (1.0 + c->alpha22), f12 = (1.0 + c->alpha12) / (1.0 + c->mu);
+    double *X2 = COUETTE_DSMC__PTR(s, s->off_p[2][1], double), *Y2 = COUETTE_DSMC__PTR(s, s->off_p[2][2], double);
+    double *Z2 = COUETTE_DSMC__PTR(s, s->off_p[2][3], double);
+    double *X1 = COUETTE_DSMC__PTR(s, s->off_p[1][1], double), *Y1 = COUETTE_DSMC__PTR(s, s->off_p[1][2], double);
+    double *Z1 = COUETTE_DSMC__PTR(s, s->off_p[1][3], double);
+    const int32_t *i2 = COUETTE_DSMC__CPTR(s, s->off_idx[2], int32_t), *st2 = COUETTE_DSMC__CPTR(s, s->off_start[2], int32_t);
+    const int32_t *i1 = c->N1 ? COUETTE_DSMC__CPTR(s, s->off_idx[1], int32_t) : 0;
+    const int32_t *st1 = c->N1 ? COUETTE_DSMC__CPTR(s, s->off_start[1], int32_t) : 0;
+    for (I = 0; I < M; ++I) {
+        long n2 = st2[I + 1] - st2[I], n1 = c->N1 ? st1[I + 1] - st1[I] : 0, nc, q;
+        double expect;
+        if (n2 >= 2) {                                            /* gas-gas */
+            double *g = gm + I;
+            expect = 0.5 * (double)n2 * (double)(n2 - 1) * K22 * *g;
+            nc = (long)expect;
+            if (couette_dsmc__uniform(s) <= expect - nc) ++nc;  /* unbiased rounding */
+            s->ncand[2] += (uint64_t)nc;
+            for (q = 0; q < nc; ++q) {
+                uint32_t r1 = couette_dsmc__index(s, (uint32_t)n2), r2 = couette_dsmc__index(s, (uint32_t)n2 - 1);
+                int32_t a = i2[st2[I] + r1], b = i2[st2[I] + r2 + (r2 >= r1)];
+                double gv[3], gn, e[3], sg;
+                gv[0] = X2[a] - X2[b]; gv[1] = Y2[a] - Y2[b]; gv[2] = Z2[a] - Z2[b];
+                gn = COUETTE_DSMC_SQRT(gv[0] * gv[0] + gv[1] * gv[1] + gv[2] * gv[2]);
+                if (gn > *g) *g = gn;
+                if (couette_dsmc__uniform(s) * *g > gn || gn == 0) continue;
+                sg = couette_dsmc__normal_dir(s, gv, gn, e);
+                couette_dsmc__kick(X2 + a, Y2 + a, Z2 + a, e, -f22 * sg);
+                couette_dsmc__kick(X2 + b, Y2 + b, Z2 + b, e, f22 * sg);
+                s->ncoll[2]++;
+            }
+        }
+        if (n1 >= 1 && n2 >= 1) {                                 /* impurity-gas */
+            double *g = gm + (M + 1) + I;
+            expect = (double)n1 * (double)n2 * K12 * *g;
+            nc = (long)expect;
+            if (couette_dsmc__uniform(s) <= expect - nc) ++nc;
+            s->ncand[1] += (uint64_t)nc;
+            for (q = 0; q < nc; ++q) {
+                int32_t a = i1[st1[I] + couette_dsmc__index(s, (uint32_t)n1)];
+                int32_t b = i2[st2[I] + couette_dsmc__index(s, (uint32_t)n2)];
+                double gv[3], gn, e[3], sg;
+                gv[0] = X1[a] - X2[b]; gv[1] = Y1[a] - Y2[b]; gv[2] = Z1[a] - Z2[b];
+                gn = COUETTE_DSMC_SQRT(gv[0] * gv[0] + gv[1] * gv[1] + gv[2] * gv[2]);
+                if (gn > *g) *g = gn;
+                if (couette_dsmc__uniform(s) * *g > gn || gn == 0) continue;
+                sg = couette_dsmc__normal_dir(s, gv, gn, e);
+                couette_dsmc__kick(X1 + a, Y1 + a, Z1 + a, e, -f12 * sg);
+                s->ncoll[1]++;
+            }
+        }
+    }
+}
+
+/* sampled moments of the current particles (Boltzmann mode: after the collisions) */
+static void couette_dsmc__sample(couette_dsmc *s, int sp, double *samp)
+{
+    const couette_dsmc_config *c = &s->cfg;
+    long n = sp == 1 ? c->N1 : c->N2, k;
+    const double *Y = COUETTE_DSMC__CPTR(s, s->off_p[sp][0], double);
+    const double *VX = COUETTE_DSMC__CPTR(s, s->off_p[sp][1], double);
+    const double *VY = COUETTE_DSMC__CPTR(s, s->off_p[sp][2], double);
+    const double *VZ = COUETTE_DSMC__CPTR(s, s->off_p[sp][3], double);
+    for (k = 0; k < n; ++k) {
+        double x = VX[k], v = VY[k], w = VZ[k], v2 = x * x + v * v + w * w;
+        double *q = samp + COUETTE_DSMC__NSAMP * couette_dsmc__layer(s, Y[k]);
+        q[0] += 1.0; q[1] += x; q[2] += v; q[3] += w;
+        q[4] += x * x; q[5] += v * v; q[6] += w * w;
+        q[7] += x * v; q[8] += x * w; q[9] += v * w;
+        q[10] += v2 * x; q[11] += v2 * v;
+    }
+}
+
 COUETTE_DSMC_DEF int couette_dsmc_init(void *mem, size_t size, const couette_dsmc_config *c,
                                        couette_dsmc_fill_fn fill, void *fill_state, couette_dsmc **out)
 {
@@ -754,11 +961,19 @@ COUETTE_DSMC_DEF int couette_dsmc_init(void *mem, size_t size, const couette_dsm
         V[2] = COUETTE_DSMC__PTR(s, s->off_p[sp][3], double);
         for (k = 0; k < n; ++k) {
             Y[k] = (couette_dsmc__uniform(s) - 0.5) * c->L;
-            V[0][k] = sig * couette_dsmc__normal(s);
+            V[0][k] = sig * couette_dsmc__normal(s) + (c->start_sheared ? c->U * Y[k] / c->L : 0.0);
             V[1][k] = sig * couette_dsmc__normal(s);
             V[2][k] = c->d == 3 ? sig * couette_dsmc__normal(s) : 0.0;
         }
         couette_dsmc__accumulate(s, sp);
+    }
+    if (c->model == COUETTE_DSMC_BOLTZMANN) {   /* first guesses for the running g_max */
+        double *gm = COUETTE_DSMC__PTR(s, s->off_gmax, double);
+        int I;
+        for (I = 0; I <= c->layers; ++I) {
+            gm[I] = 6.0 * COUETTE_DSMC_SQRT(2.0 * COUETTE_DSMC__TW);
+            gm[c->layers + 1 + I] = 6.0 * COUETTE_DSMC_SQRT(COUETTE_DSMC__TW * (1.0 + 1.0 / c->mu));
+        }
     }
     couette_dsmc__fields(s);
     *out = s;
@@ -778,8 +993,21 @@ COUETTE_DSMC_DEF long couette_dsmc_advance(couette_dsmc *s, long max_steps)
             samp = COUETTE_DSMC__PTR(s, s->off_samp, double) + (size_t)b * 2 * (s->cfg.layers + 1) * COUETTE_DSMC__NSAMP;
             s->samples[b]++;
         }
-        couette_dsmc__pass(s, 2, samp ? samp + (size_t)(s->cfg.layers + 1) * COUETTE_DSMC__NSAMP : 0);
-        if (s->cfg.N1) couette_dsmc__pass(s, 1, samp);
+        if (s->cfg.model == COUETTE_DSMC_BOLTZMANN) {
+            double *samp2 = samp ? samp + (size_t)(s->cfg.layers + 1) * COUETTE_DSMC__NSAMP : 0;
+            couette_dsmc__pass(s, 2, 0);                 /* free flight and walls */
+            if (s->cfg.N1) couette_dsmc__pass(s, 1, 0);
+            couette_dsmc__cells(s, 2);
+            if (s->cfg.N1) couette_dsmc__cells(s, 1);
+            couette_dsmc__collide(s);
+            if (samp) {
+                couette_dsmc__sample(s, 2, samp2);
+                if (s->cfg.N1) couette_dsmc__sample(s, 1, samp);
+            }
+        } else {
+            couette_dsmc__pass(s, 2, samp ? samp + (size_t)(s->cfg.layers + 1) * COUETTE_DSMC__NSAMP : 0);
+            if (s->cfg.N1) couette_dsmc__pass(s, 1, samp);
+        }
         couette_dsmc__fields(s);
         ++s->step;
         ++done;
@@ -791,6 +1019,12 @@ COUETTE_DSMC_DEF long couette_dsmc_step_count(const couette_dsmc *s) { return s 
 COUETTE_DSMC_DEF long couette_dsmc_total_steps(const couette_dsmc *s) { return s ? s->steps_total : 0; }
 COUETTE_DSMC_DEF double couette_dsmc_time(const couette_dsmc *s) { return s ? s->step * s->cfg.dt : 0.0; }
 COUETTE_DSMC_DEF const couette_dsmc_config *couette_dsmc_get_config(const couette_dsmc *s) { return s ? &s->cfg : 0; }
+
+COUETTE_DSMC_DEF void couette_dsmc_collisions(const couette_dsmc *s, uint64_t *gg, uint64_t *ig)
+{
+    if (gg) *gg = s ? s->ncoll[2] : 0;
+    if (ig) *ig = s ? s->ncoll[1] : 0;
+}
 
 COUETTE_DSMC_DEF int couette_dsmc_get_particles(const couette_dsmc *s, int sp, couette_dsmc_particles *p)
 {
@@ -924,7 +1158,7 @@ enum {
     COUETTE_DSMC__A, COUETTE_DSMC__GAMMA, COUETTE_DSMC__CHI, COUETTE_DSMC__N1N2, COUETTE_DSMC__DU,
     COUETTE_DSMC__ETA1, COUETTE_DSMC__N1, COUETTE_DSMC__M1, COUETTE_DSMC__LAMBDA1, COUETTE_DSMC__PHI1,
     COUETTE_DSMC__ETA, COUETTE_DSMC__LAMBDA, COUETTE_DSMC__PHI, COUETTE_DSMC__ASPREAD, COUETTE_DSMC__GSPREAD,
-    COUETTE_DSMC__PSPREAD, COUETTE_DSMC__NQ
+    COUETTE_DSMC__PSPREAD, COUETTE_DSMC__P1SPREAD, COUETTE_DSMC__NQ
 };
 
 /* One layer of the bulk analysis (internal units: m2 = 1, v0 = 1, T_w = 1/2). */
@@ -975,6 +1209,7 @@ static int couette_dsmc__bulk_values(const couette_dsmc *s, int b, double frac, 
     double Nu[5][6], Nt[5][6];
     double sum[32];
     double amin = 1e300, amax = -1e300, gmin = 1e300, gmax = -1e300, pmin = 1e300, pmax = -1e300;
+    double p1min = 1e300, p1max = -1e300;
     for (k = 0; k < COUETTE_DSMC__NQ; ++k) { v[k] = 0; ok[k] = 0; }
     for (k = 0; k < 32; ++k) sum[k] = 0;
     for (k = 0; k < 30; ++k) { Nu[k / 6][k % 6] = 0; Nt[k / 6][k % 6] = 0; }
@@ -1022,6 +1257,9 @@ static int couette_dsmc__bulk_values(const couette_dsmc *s, int b, double frac, 
                     /* (III.28): q1 = -lambda1 (d+2)/2 n1 T2/(m1 nu1) dT2/dy, q1x = phi1 (same) */
                     double g1 = 0.5 * (d + 2) * n1T2 / (c->mu * L.nu1) * L.nu2 * dT;
                     sum[7] += L.T1 / L.T2;                   /* chi */
+                    sum[16] += p1;
+                    if (p1 < p1min) p1min = p1;
+                    if (p1 > p1max) p1max = p1;
                     sum[8] += L.n1 / L.n2;                   /* (n1/n1-bar)/(n2/n2-bar) */
                     sum[9] += L.du;
                     /* (III.26): P1xy = -eta1 (n1 T2/nu1) du2/dy = -eta1 n1 T2 (nu2/nu1) a */
@@ -1076,6 +1314,7 @@ static int couette_dsmc__bulk_values(const couette_dsmc *s, int b, double frac, 
         if (with1) {
             v[COUETTE_DSMC__CHI] = sum[7] / nb; ok[COUETTE_DSMC__CHI] = 1;
             v[COUETTE_DSMC__N1N2] = sum[8] / nb; ok[COUETTE_DSMC__N1N2] = 1;
+            v[COUETTE_DSMC__P1SPREAD] = 0.5 * (p1max - p1min) / (sum[16] / nb); ok[COUETTE_DSMC__P1SPREAD] = 1;
             v[COUETTE_DSMC__DU] = sum[9] / nb; ok[COUETTE_DSMC__DU] = 1;
             if (a != 0) { v[COUETTE_DSMC__ETA1] = sum[10] / nb / a; ok[COUETTE_DSMC__ETA1] = 1; }
             v[COUETTE_DSMC__N1] = sum[11] / nb; ok[COUETTE_DSMC__N1] = 1;
@@ -1114,7 +1353,7 @@ COUETTE_DSMC_DEF int couette_dsmc_measure(const couette_dsmc *s, double frac, co
     e[COUETTE_DSMC__LAMBDA1] = &out->lambda1; e[COUETTE_DSMC__PHI1] = &out->phi1;
     e[COUETTE_DSMC__ETA] = &out->eta; e[COUETTE_DSMC__LAMBDA] = &out->lambda; e[COUETTE_DSMC__PHI] = &out->phi;
     e[COUETTE_DSMC__ASPREAD] = &out->a_spread; e[COUETTE_DSMC__GSPREAD] = &out->gamma_spread;
-    e[COUETTE_DSMC__PSPREAD] = &out->p2_spread;
+    e[COUETTE_DSMC__PSPREAD] = &out->p2_spread; e[COUETTE_DSMC__P1SPREAD] = &out->p1_spread;
     for (k = 0; k < COUETTE_DSMC__NQ; ++k) {
         e[k]->value = ok[k] ? v[k] : 0.0;
         e[k]->ok = ok[k];

@@ -30,7 +30,8 @@ static void usage(FILE *f)
         "\n"
         "system (defaults: the paper's Fig. 3 system):\n"
         "  --d N                2 or 3 [3]\n"
-        "  --model NAME         kinetic [kinetic]\n"
+        "  --model NAME         kinetic (the paper's kinetic model) or boltzmann (inelastic\n"
+        "                       hard spheres, d = 3) [kinetic]\n"
         "  --alpha22 X          gas-gas coefficient of restitution [0.9]\n"
         "  --alpha12 X          impurity-gas coefficient of restitution [= alpha22]\n"
         "  --mu X               mass ratio m1/m2 [2]\n"
@@ -46,17 +47,22 @@ static void usage(FILE *f)
         "  --batches B          batches for the error bars, 2..64 [10]\n"
         "  --sample-every K     steps between samples [10]\n"
         "  --seed S             seed of the generator [1]\n"
+        "  --start-sheared      start from u_x = U y/L instead of rest (reaches the steady\n"
+        "                       state sooner)\n"
         "measurement and output:\n"
         "  --bulk F             bulk = central fraction F of the channel [0.5]\n"
         "  --profiles FILE      write the time-averaged profiles (TSV) to FILE\n"
-        "  --macro K            layers per macro-cell in the profiles file [5]\n"
+        "  --macro K            layers per macro-cell in the profiles files [5]\n"
+        "  --snapshot T:FILE    write the instantaneous profiles at time T (TSV) to FILE\n"
+        "                       (repeatable, up to 16)\n"
         "  --checkpoint FILE    save the state to FILE periodically and on Ctrl-C\n"
         "  --checkpoint-every S seconds between checkpoints [600]\n"
         "  --resume FILE        continue from a checkpoint (its configuration is used)\n"
         "  --quiet              no progress line\n"
         "  --help\n"
         "\n"
-        "Prints on stdout a TSV summary: quantity, dsmc, stderr (batch means), theory.\n"
+        "Prints on stdout a TSV summary: quantity, dsmc, stderr (batch means), theory\n"
+        "(always the kinetic model's, also in the boltzmann mode).\n"
         "Exit status: 0 ok, 1 runtime failure, 2 bad usage, 130 interrupted.\n");
 }
 
@@ -194,6 +200,54 @@ static int write_profiles(const char *path, const couette_dsmc *sim, int group)
     return fclose(f) == 0;
 }
 
+#define MAX_SNAPSHOTS 16
+typedef struct { double t; const char *path; long step; int done; } snapshot;
+
+/* instantaneous profiles straight from the particles, in macro-cells of `group`
+   layers: n/n_i-bar, u/v0, T/T_w and p = n T (units n_i-bar T_w) of both species */
+static int write_snapshot(const char *path, const couette_dsmc *sim, int group)
+{
+    const couette_dsmc_config *c = couette_dsmc_get_config(sim);
+    int nc = couette_dsmc_cells(sim, group), i, sp, k;
+    double *m = calloc((size_t)nc * 2 * 6, sizeof *m), mass[3];
+    FILE *f;
+    if (!m) return 0;
+    mass[1] = c->mu; mass[2] = 1.0;
+    for (sp = 1; sp <= 2; ++sp) {          /* count, sum v_x, v_y, v_z, sum v^2 */
+        couette_dsmc_particles p;
+        long j;
+        couette_dsmc_get_particles(sim, sp, &p);
+        for (j = 0; j < p.n; ++j) {
+            double *q;
+            i = (int)((p.y[j] / c->L + 0.5) * nc);
+            if (i >= nc) i = nc - 1;
+            if (i < 0) i = 0;
+            q = m + ((size_t)i * 2 + (sp - 1)) * 6;
+            q[0] += 1; q[1] += p.vx[j]; q[2] += p.vy[j]; q[3] += c->d == 3 ? p.vz[j] : 0.0;
+            q[4] += p.vx[j] * p.vx[j] + p.vy[j] * p.vy[j] + (c->d == 3 ? p.vz[j] * p.vz[j] : 0.0);
+        }
+    }
+    f = fopen(path, "w");
+    if (!f) { fprintf(stderr, "couette-sim: cannot write '%s': %s\n", path, strerror(errno)); free(m); return 0; }
+    fprintf(f, "# t = %.6g\n", couette_dsmc_time(sim));
+    fprintf(f, "y\tn_2\tux_2\tuy_2\tT_2\tp_2\tn_1\tux_1\tuy_1\tT_1\tp_1\n");
+    for (i = 0; i < nc; ++i) {
+        fprintf(f, "%.6g", -0.5 * c->L + (i + 0.5) * c->L / nc);
+        for (sp = 2; sp >= 1; --sp) {
+            const double *q = m + ((size_t)i * 2 + (sp - 1)) * 6;
+            long N = sp == 1 ? c->N1 : c->N2;
+            double n = q[0] * nc / (double)N, u[3], T = 0;
+            for (k = 0; k < 3; ++k) u[k] = q[0] > 0 ? q[k + 1] / q[0] : 0.0;
+            /* T/T_w = m <|v - u|^2>/d / T_w, T_w = m2 v0^2/2 = 1/2 */
+            if (q[0] > 1) T = 2.0 * mass[sp] * (q[4] / q[0] - u[0] * u[0] - u[1] * u[1] - u[2] * u[2]) / c->d;
+            fprintf(f, "\t%.6g\t%.6g\t%.6g\t%.6g\t%.6g", n, u[0], u[1], T, n * T);
+        }
+        fputc('\n', f);
+    }
+    free(m);
+    return fclose(f) == 0;
+}
+
 static void row(const char *q, const couette_dsmc_estimate *e, int have_theory, double theory)
 {
     if (e->ok) printf("%s\t%.6g\t%.2g", q, e->value, e->err);
@@ -210,6 +264,8 @@ int main(int argc, char **argv)
     const char *profiles = 0, *ckpt = 0, *resume = 0;
     double bulk = 0.5, every = 600, t0, last_ck;
     long macro = 5;
+    snapshot snap[MAX_SNAPSHOTS];
+    int nsnap = 0, si;
     int quiet = 0, i, layers_set = 0, alpha12_set = 0, system_flags = 0, last_decile = -1, tty;
     char msg[256];
 
@@ -220,6 +276,7 @@ int main(int argc, char **argv)
         long n;
         if (!strcmp(o, "--help") || !strcmp(o, "-h")) { usage(stdout); return 0; }
         if (!strcmp(o, "--quiet")) { quiet = 1; continue; }
+        if (!strcmp(o, "--start-sheared")) { c.start_sheared = 1; ++system_flags; continue; }
         if (strncmp(o, "--", 2) != 0) { fprintf(stderr, "couette-sim: unexpected argument '%s' (see --help)\n", o); return 2; }
         if (!v) { fprintf(stderr, "couette-sim: %s needs a value (see --help)\n", o); return 2; }
         ++i;
@@ -227,8 +284,23 @@ int main(int argc, char **argv)
         else if (!strcmp(o, "--checkpoint")) ckpt = v;
         else if (!strcmp(o, "--resume")) resume = v;
         else if (!strcmp(o, "--model")) {
-            if (strcmp(v, "kinetic")) { fprintf(stderr, "couette-sim: unknown model '%s' (kinetic)\n", v); return 2; }
-            c.model = COUETTE_DSMC_KINETIC; ++system_flags;
+            if (!strcmp(v, "kinetic")) c.model = COUETTE_DSMC_KINETIC;
+            else if (!strcmp(v, "boltzmann")) c.model = COUETTE_DSMC_BOLTZMANN;
+            else { fprintf(stderr, "couette-sim: unknown model '%s' (kinetic, boltzmann)\n", v); return 2; }
+            ++system_flags;
+        } else if (!strcmp(o, "--snapshot")) {
+            const char *colon = strchr(v, ':');
+            char tbuf[64];
+            if (!colon || colon == v || (size_t)(colon - v) >= sizeof tbuf || !colon[1]) {
+                fprintf(stderr, "couette-sim: --snapshot needs TIME:FILE, got '%s'\n", v);
+                return 2;
+            }
+            if (nsnap == MAX_SNAPSHOTS) { fprintf(stderr, "couette-sim: at most %d snapshots\n", MAX_SNAPSHOTS); return 2; }
+            memcpy(tbuf, v, (size_t)(colon - v));
+            tbuf[colon - v] = '\0';
+            if (!num(o, tbuf, &snap[nsnap].t)) return 2;
+            if (!(snap[nsnap].t >= 0)) { fprintf(stderr, "couette-sim: --snapshot time must be >= 0\n"); return 2; }
+            snap[nsnap++].path = colon + 1;
         } else if (!strcmp(o, "--bulk")) {
             if (!num(o, v, &bulk)) return 2;
             if (!(bulk > 0 && bulk <= 1)) { fprintf(stderr, "couette-sim: --bulk must be in (0, 1]\n"); return 2; }
@@ -317,10 +389,29 @@ int main(int argc, char **argv)
     signal(SIGTERM, on_signal);
     tty = !quiet && isatty(2);
     t0 = last_ck = wall_time();
+    for (si = 0; si < nsnap; ++si) {
+        snap[si].step = (long)(snap[si].t / c.dt + 0.5);
+        snap[si].done = snap[si].step < couette_dsmc_step_count(sim);
+        if (snap[si].step > couette_dsmc_total_steps(sim)) {
+            fprintf(stderr, "couette-sim: snapshot time %g is after the end of the run (%g); not written\n",
+                    snap[si].t, c.t_transient + c.t_average);
+            snap[si].done = 1;
+        } else if (snap[si].done) {
+            fprintf(stderr, "couette-sim: snapshot time %g is before the resumed state; not written\n", snap[si].t);
+        }
+    }
     for (;;) {
-        /* chunks of ~2e7 particle-steps between progress and checkpoint checks */
-        long chunk = 1 + (long)(2e7 / (double)(c.N1 + c.N2));
-        long done = couette_dsmc_advance(sim, chunk);
+        /* chunks of ~2e7 particle-steps between progress and checkpoint checks,
+           cut short at the next snapshot */
+        long chunk = 1 + (long)(2e7 / (double)(c.N1 + c.N2)), done, now = couette_dsmc_step_count(sim);
+        for (si = 0; si < nsnap; ++si) {
+            if (!snap[si].done && snap[si].step == now) {
+                if (!write_snapshot(snap[si].path, sim, (int)macro)) { free(mem); return 1; }
+                snap[si].done = 1;
+            }
+            if (!snap[si].done && snap[si].step - now < chunk) chunk = snap[si].step - now;
+        }
+        done = couette_dsmc_advance(sim, chunk);
         if (!quiet) progress(sim, t0, tty, &last_decile, done == 0);
         if (done == 0) break;
         if (g_stop) {
@@ -373,6 +464,7 @@ int main(int argc, char **argv)
         row("a_spread", &b.a_spread, 1, 0.0);
         row("gamma_spread", &b.gamma_spread, 1, 0.0);
         row("p2_spread", &b.p2_spread, 1, 0.0);
+        row("p1_spread", &b.p1_spread, 1, 0.0);
     }
     free(mem);
     return 0;

@@ -79,6 +79,44 @@ static void bench_dsmc(double *acc)
     }
 }
 
+/* The Boltzmann-mode stepper (free flight, walls, cell sort, NTC collisions) at the
+   paper's Fig. 11 system, gas and impurity in equal numbers. */
+static void bench_boltzmann(double *acc)
+{
+    long sizes[2] = {400000, 4000000};
+    int i;
+    printf("\ncouette_dsmc.h Boltzmann mode (inelastic hard spheres), the Fig. 11 system "
+           "(alpha = 0.9, mu = 2, L = 7.14, U = 10,\n  357 layers = collision cells, dt = 0.003)\n");
+    for (i = 0; i < 2; ++i) {
+        couette_dsmc_config c;
+        couette_dsmc *sim;
+        void *mem;
+        size_t bytes;
+        long N = sizes[i], steps = (long)(2e8 / N);
+        uint64_t g0, i0, g1, i1;
+        double t;
+        couette_dsmc_config_default(&c);
+        c.model = COUETTE_DSMC_BOLTZMANN;
+        c.L = 7.14; c.layers = 357;
+        c.N2 = N / 2; c.N1 = N - N / 2;
+        c.t_transient = 1e6; c.t_average = 1; c.batches = 2;
+        bytes = couette_dsmc_memory_size(&c);
+        mem = malloc(bytes);
+        if (!mem || couette_dsmc_init(mem, bytes, &c, 0, 0, &sim) != COUETTE_DSMC_OK) { free(mem); return; }
+        couette_dsmc_advance(sim, 2000);                      /* into the sheared state */
+        couette_dsmc_collisions(sim, &g0, &i0);
+        BEST_OF(3, 1, { couette_dsmc_advance(sim, steps); }, t);
+        couette_dsmc_collisions(sim, &g1, &i1);
+        t /= (double)steps * N;
+        *acc += couette_dsmc_time(sim);
+        printf("  N = %.0e: %6.2f ns/particle-step = %.2e particle-steps/s;  collisions per particle and tau-bar:"
+               " gas %.2f, impurity %.2f;  %.1f bytes/particle\n", (double)N, 1e9 * t, 1 / t,
+               2.0 * (double)(g1 - g0) / ((double)c.N2 * 3 * steps * c.dt),
+               (double)(i1 - i0) / ((double)c.N1 * 3 * steps * c.dt), (double)bytes / N);
+        free(mem);
+    }
+}
+
 int main(void)
 {
     const couette_system sys = {3, 0.9, 0.9, 2.0, 1.0};
@@ -124,6 +162,7 @@ int main(void)
                fabs(chi / m.chi - 1), fabs(eta1 / m.eta1 - 1));
     }
     bench_dsmc(&acc);
+    bench_boltzmann(&acc);
     sink = acc;
     return 0;
 }

@@ -13,7 +13,8 @@ check() { if eval "$1"; then ok; else bad "$2"; fi; }
 
 # usage errors: exit status 2 and a message on stderr, nothing on stdout
 for args in "--bogus 1" "--N2 0" "--N1 0" "--L -1" "--L 0" "--L nan" "--dt 1" "--mu abc" \
-            "--alpha22 1.5" "--t-average 0" "--batches 1" "--U inf" "--N2"; do
+            "--alpha22 1.5" "--t-average 0" "--batches 1" "--U inf" "--N2" "--model bgk" \
+            "--model boltzmann --d 2" "--snapshot 5" "--snapshot :x" "--snapshot abc:x" "--snapshot -1:x"; do
     $SIM $args >"$T/out" 2>"$T/err"; rc=$?
     check "[ $rc -eq 2 ] && [ -s '$T/err' ] && [ ! -s '$T/out' ]" "'$args': exit $rc, stderr '$(head -c 80 "$T/err")'"
 done
@@ -29,6 +30,21 @@ for q in a gamma chi n1_n2 u1_minus_u2 eta1 N1 M1 lambda1 phi1 eta; do
     check "grep -q \"^$q	\" '$T/a.tsv'" "summary row $q"
 done
 check "head -n 1 '$T/prof.tsv' | grep -q '^y	s	n_2	ux_2' && [ \$(wc -l < '$T/prof.tsv') -gt 10 ]" "profiles file"
+
+# snapshots: the requested times, one row per macro-cell, both species; the run's
+# summary unchanged by writing them
+$SIM $RUN --snapshot "1:$T/s1.tsv" --snapshot "16:$T/s2.tsv" --macro 10 >"$T/sn.tsv" 2>"$T/sn.err"; rc=$?
+check "[ $rc -eq 0 ] && cmp -s '$T/a.tsv' '$T/sn.tsv'" "snapshots change the run: $(cat "$T/sn.err")"
+check "head -n 1 '$T/s1.tsv' | grep -q '^# t = 0.999' && head -n 1 '$T/s2.tsv' | grep -q '^# t = 15.999'" "snapshot times"
+check "sed -n 2p '$T/s1.tsv' | grep -q '^y	n_2	ux_2	uy_2	T_2	p_2	n_1	ux_1	uy_1	T_1	p_1$'" "snapshot header"
+check "[ \$(wc -l < '$T/s1.tsv') -eq 19 ]" "snapshot rows: $(wc -l < "$T/s1.tsv") (163 layers / 10 + 2 header lines)"
+$SIM $RUN --snapshot "99:$T/s3.tsv" >/dev/null 2>"$T/err"; rc=$?
+check "[ $rc -eq 0 ] && [ ! -e '$T/s3.tsv' ] && grep -q 'after the end' '$T/err'" "snapshot after the end"
+
+# the Boltzmann mode: same flags, same summary rows, the kinetic theory alongside
+$SIM $RUN --model boltzmann >"$T/bz.tsv" 2>"$T/bz.err"; rc=$?
+check "[ $rc -eq 0 ] && grep -q '^eta1	' '$T/bz.tsv' && grep -q '^p1_spread	' '$T/bz.tsv' && ! cmp -s '$T/a.tsv' '$T/bz.tsv'" \
+      "boltzmann run: exit $rc, $(cat "$T/bz.err")"
 
 # interrupted by SIGINT, then resumed
 $SIM $RUN --checkpoint "$T/ck" >"$T/b1.tsv" 2>"$T/b1.err" &

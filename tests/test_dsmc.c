@@ -11,6 +11,7 @@
 #include <string.h>
 
 static int g_pass, g_fail, g_quick;
+#define M_PI_LOCAL 3.14159265358979323846
 static const char *g_group = "";
 
 #define CHECK(cond, ...)                                                   \
@@ -381,6 +382,219 @@ static void test_theory(void)
     free(mem);
 }
 
+/* ---- Boltzmann mode ---- */
+
+/* the binary collision rule itself (couette_dsmc__normal_dir + couette_dsmc__kick, as
+   couette_dsmc__collide uses them): sigma is a unit vector with sigma . g > 0 and
+   <cos theta> = 2/3 (weight sigma . g on the half sphere); gas-gas collisions conserve
+   momentum to rounding and lose (1 - alpha^2) m_red (sigma.g)^2 / 2 of kinetic energy;
+   impurity-gas collisions reverse the impurity's normal relative velocity times alpha12
+   and leave its tangential velocity alone. */
+static void test_boltzmann_rule(void)
+{
+    couette_dsmc_config c;
+    couette_dsmc *s;
+    void *mem;
+    double worst_e = 0, worst_p = 0, worst_E = 0, worst_r = 0, sum_ct = 0;
+    int k, n = 20000, bad_dir = 0;
+    g_group = "boltzmann";
+    couette_dsmc_config_default(&c);
+    c.model = COUETTE_DSMC_BOLTZMANN; c.N2 = 10; c.N1 = 0;
+    s = make(&c, &mem);
+    if (!s) { CHECK(0, "init"); return; }
+    for (k = 0; k < n; ++k) {
+        double va[3], vb[3], g[3], gn, e[3], sg, alpha = 0.7, mu = 2.0, f, P0[3], E0, E1, dE, sgp;
+        double wa[3], ta[3];
+        int i;
+        for (i = 0; i < 3; ++i) { va[i] = couette_dsmc__normal(s); vb[i] = couette_dsmc__normal(s) + 0.5; }
+        for (i = 0; i < 3; ++i) g[i] = va[i] - vb[i];
+        gn = sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
+        sg = couette_dsmc__normal_dir(s, g, gn, e);
+        if (fabs(e[0] * e[0] + e[1] * e[1] + e[2] * e[2] - 1) > 2e-15) ++bad_dir;
+        if (!(sg >= 0) || fabs(sg - (e[0] * g[0] + e[1] * g[1] + e[2] * g[2])) > 1e-14 * gn) ++bad_dir;
+        sum_ct += sg / gn;
+        /* gas-gas, equal masses */
+        for (i = 0; i < 3; ++i) P0[i] = va[i] + vb[i];
+        E0 = 0.5 * (va[0] * va[0] + va[1] * va[1] + va[2] * va[2] + vb[0] * vb[0] + vb[1] * vb[1] + vb[2] * vb[2]);
+        for (i = 0; i < 3; ++i) { wa[i] = va[i]; ta[i] = vb[i]; }
+        f = 0.5 * (1 + alpha);
+        couette_dsmc__kick(wa, wa + 1, wa + 2, e, -f * sg);
+        couette_dsmc__kick(ta, ta + 1, ta + 2, e, f * sg);
+        E1 = 0.5 * (wa[0] * wa[0] + wa[1] * wa[1] + wa[2] * wa[2] + ta[0] * ta[0] + ta[1] * ta[1] + ta[2] * ta[2]);
+        dE = (1 - alpha * alpha) * 0.25 * sg * sg;          /* m_red = 1/2 */
+        for (i = 0; i < 3; ++i)
+            if (fabs(wa[i] + ta[i] - P0[i]) > worst_p) worst_p = fabs(wa[i] + ta[i] - P0[i]);
+        if (fabs(E0 - E1 - dE) / E0 > worst_E) worst_E = fabs(E0 - E1 - dE) / E0;
+        /* impurity (mass mu) against a gas particle that does not move */
+        for (i = 0; i < 3; ++i) wa[i] = va[i];
+        couette_dsmc__kick(wa, wa + 1, wa + 2, e, -(1 + alpha) / (1 + mu) * sg);
+        sgp = (wa[0] - vb[0]) * e[0] + (wa[1] - vb[1]) * e[1] + (wa[2] - vb[2]) * e[2];
+        /* with a frozen partner: sigma . g' = (sigma . g)(1 - (1 + alpha)/(1 + mu)) */
+        if (fabs(sgp - sg * (1 - (1 + alpha) / (1 + mu))) > worst_r) worst_r = fabs(sgp - sg * (1 - (1 + alpha) / (1 + mu)));
+        for (i = 0; i < 3; ++i) {   /* tangential part of the impurity's velocity unchanged */
+            double tw = wa[i] - sgp * e[i] - (va[i] - vb[i] - sg * e[i]) - vb[i];
+            if (fabs(tw) > worst_e) worst_e = fabs(tw);
+        }
+    }
+    CHECK(bad_dir == 0, "%d collision normals not unit or not along sigma . g > 0", bad_dir);
+    CHECK(fabs(sum_ct / n - 2.0 / 3.0) < 4 * sqrt(1.0 / 18 / n), "<cos theta> = %.5f, hard spheres 2/3", sum_ct / n);
+    CHECK(worst_p < 1e-14, "momentum change in a gas-gas collision %g", worst_p);
+    CHECK(worst_E < 1e-13, "energy loss differs from (1 - alpha^2) m_red (sigma.g)^2/2 by %g (relative)", worst_E);
+    CHECK(worst_r < 1e-13 && worst_e < 1e-13, "impurity-gas collision: normal %g, tangential %g", worst_r, worst_e);
+    free(mem);
+}
+
+/* equilibrium collision frequency: each hard sphere collides nu_HS = n pi sigma^2 <g>
+   = 4 sqrt(pi) n sigma^2 sqrt(T/m) times per unit time; with the paper's l-bar,
+   n sigma^2 = 3/(4(1+alpha22) sqrt(2 pi)), so nu_HS = 3/(2(1+alpha22)) at T_w */
+static void test_boltzmann_collisions(void)
+{
+    couette_dsmc_config c;
+    couette_dsmc *s;
+    void *mem;
+    uint64_t gg, ig;
+    double t, want, got, want1, mr;
+    g_group = "boltzmann";
+    couette_dsmc_config_default(&c);
+    c.model = COUETTE_DSMC_BOLTZMANN; c.alpha22 = c.alpha12 = 1.0; c.U = 0; c.L = 2; c.layers = 100;
+    c.mu = 3.0; c.omega = 0.5;
+    c.N2 = g_quick ? 40000 : 200000; c.N1 = g_quick ? 10000 : 50000;
+    c.t_transient = 8; c.t_average = 0; c.batches = 1;
+    s = make(&c, &mem);
+    if (!s) { CHECK(0, "init"); return; }
+    run_all(s);
+    couette_dsmc_collisions(s, &gg, &ig);
+    t = couette_dsmc_time(s);
+    want = 1.5 / (1 + c.alpha22);
+    got = 2.0 * (double)gg / c.N2 / t;
+    CHECK(fabs(got / want - 1) < 0.01, "gas-gas collision frequency %.5f, hard spheres %.5f", got, want);
+    /* impurity: n2 pi sigma12^2 <|v1 - v2|>, <|g|> = sqrt(8 T/(pi m_red)) */
+    mr = c.mu / (1 + c.mu);
+    want1 = 3.0 / (4 * 2 * sqrt(2 * M_PI_LOCAL)) * M_PI_LOCAL * 0.25 * (1 + c.omega) * (1 + c.omega) *
+            sqrt(8 * 0.5 / (M_PI_LOCAL * mr));
+    got = (double)ig / c.N1 / t;
+    CHECK(fabs(got / want1 - 1) < (g_quick ? 0.03 : 0.01), "impurity-gas collision frequency %.5f, hard spheres %.5f", got, want1);
+    free(mem);
+}
+
+/* Haff's law for inelastic hard spheres: zeta = zeta_M (1 + 3 a2/16) in the first
+   Sonine approximation, zeta_M = zeta* nu2 (the Maxwellian rate, which the paper's
+   l-bar makes equal to the kinetic model's), a2 = 16(1-a)(1-2a^2)/(81 - 17a +
+   30a^2(1-a)) (d = 3). One cell, periodic: homogeneous by construction. */
+static void test_boltzmann_haff(void)
+{
+    couette_dsmc_config c;
+    couette_dsmc *s;
+    void *mem;
+    double a = 0.5, a2, zs, T0 = 0, t0 = 3.0, worst = 0, worst_m = 0;
+    int step;
+    g_group = "boltzmann";
+    couette_dsmc_config_default(&c);
+    c.model = COUETTE_DSMC_BOLTZMANN; c.boundary = COUETTE_DSMC_PERIODIC; c.U = 0;
+    c.alpha22 = c.alpha12 = a; c.layers = 1; c.L = 1.0;
+    c.N2 = g_quick ? 50000 : 400000; c.N1 = 0;
+    c.dt = 0.003; c.t_transient = 15.0; c.t_average = 0; c.batches = 1;
+    a2 = 16 * (1 - a) * (1 - 2 * a * a) / (81 - 17 * a + 30 * a * a * (1 - a));
+    zs = 0.5 * (1 - a);
+    s = make(&c, &mem);
+    if (!s) { CHECK(0, "init"); return; }
+    for (step = 1; couette_dsmc_advance(s, 1) > 0; ++step) {
+        double t = step * c.dt, T[3], k, Tm;
+        if (step % 250) continue;
+        temperatures(s, 2, 1.0, T, &k);
+        Tm = (T[0] + T[1] + T[2]) / 3;               /* in units of T_w */
+        if (t < t0) continue;
+        if (T0 == 0) { T0 = Tm; continue; }
+        {   /* T = T0 / (1 + zeta0 (t - t0)/2)^2, zeta0 = zeta* sqrt(2 T0) (1 + 3a2/16), n = 1 */
+            double z0 = zs * sqrt(T0) * (1 + 3 * a2 / 16), zm = zs * sqrt(T0);
+            double haff = T0 / ((1 + 0.5 * z0 * (t - t0)) * (1 + 0.5 * z0 * (t - t0)));
+            double haffm = T0 / ((1 + 0.5 * zm * (t - t0)) * (1 + 0.5 * zm * (t - t0)));
+            if (fabs(Tm / haff - 1) > worst) worst = fabs(Tm / haff - 1);
+            if (fabs(Tm / haffm - 1) > worst_m) worst_m = fabs(Tm / haffm - 1);
+        }
+    }
+    CHECK(worst < (g_quick ? 0.02 : 0.01), "Haff (first Sonine): worst deviation %.4f (Maxwellian rate: %.4f)",
+          worst, worst_m);
+    free(mem);
+}
+
+/* shear viscosity of the elastic hard-sphere gas in the bulk of a weak Couette flow:
+   Chapman-Enskog (second Sonine) eta = 1.016 x 5/(16 sigma^2) sqrt(m T/pi); in the
+   units of the measurement (P_xy = -eta p a, a = du/ds, s = int nu2 dy) that is
+   1.016 (5/16) sqrt(2/pi) / (n sigma^2) = 1.016 x 5/3 = 1.6933 for alpha = 1. */
+static void test_boltzmann_viscosity(void)
+{
+    couette_dsmc_config c;
+    couette_dsmc *s;
+    void *mem;
+    couette_dsmc_bulk b;
+    double want = 1.016 * 5.0 / 3.0;
+    g_group = "boltzmann";
+    if (g_quick) return;
+    couette_dsmc_config_default(&c);
+    c.model = COUETTE_DSMC_BOLTZMANN; c.alpha22 = c.alpha12 = 1.0; c.U = 1.5; c.L = 20; c.layers = 400;
+    c.N2 = 100000; c.N1 = 0; c.start_sheared = 1;
+    c.t_transient = 15; c.t_average = 60; c.batches = 6;
+    s = make(&c, &mem);
+    if (!s) { CHECK(0, "init"); return; }
+    run_all(s);
+    CHECK(couette_dsmc_measure(s, 0.5, &b) == COUETTE_DSMC_OK && b.eta.ok, "measure");
+    CHECK(fabs(b.eta.value / want - 1) < 0.02, "eta = %.4f +- %.4f, Chapman-Enskog %.4f (a = %.4f)", b.eta.value,
+          b.eta.err, want, b.a.value);
+    free(mem);
+}
+
+static void test_boltzmann_determinism(void)
+{
+    couette_dsmc_config c;
+    couette_dsmc *a, *b, *r;
+    void *ma, *mb, *mr, *buf;
+    size_t n, ck;
+    g_group = "boltzmann";
+    couette_dsmc_config_default(&c);
+    c.model = COUETTE_DSMC_BOLTZMANN;
+    c.N2 = c.N1 = 5000; c.t_transient = 1.0; c.t_average = 2.0; c.batches = 4;
+    a = make(&c, &ma);
+    b = make(&c, &mb);
+    if (!a || !b) { CHECK(0, "init"); return; }
+    n = couette_dsmc_memory_size(&c);
+    run_all(a);
+    couette_dsmc_advance(b, couette_dsmc_total_steps(b) / 3);
+    ck = couette_dsmc_checkpoint_size(b);
+    buf = malloc(ck);
+    mr = malloc(n);
+    couette_dsmc_checkpoint_save(b, buf, ck);
+    CHECK(couette_dsmc_checkpoint_load(buf, ck, mr, n, 0, 0, &r) == COUETTE_DSMC_OK, "load");
+    run_all(r);
+    run_all(b);
+    CHECK(memcmp(a, b, n) == 0, "same seed: bitwise the same state");
+    CHECK(memcmp(a, r, n) == 0, "checkpoint-resume: bitwise the same state");
+    {   /* momentum conservation in gas-gas collisions: free flight and walls only
+           change it (U = 0, periodic: no walls), so the total momentum is constant */
+        couette_dsmc_config p = c;
+        couette_dsmc *q;
+        void *mq;
+        couette_dsmc_particles pp;
+        double P0[3] = {0, 0, 0}, P1[3] = {0, 0, 0}, E0 = 0, E1 = 0;
+        long k;
+        p.boundary = COUETTE_DSMC_PERIODIC; p.U = 0; p.alpha22 = 0.7; p.N1 = 100;
+        q = make(&p, &mq);
+        if (q) {
+            couette_dsmc_get_particles(q, 2, &pp);
+            for (k = 0; k < pp.n; ++k) { P0[0] += pp.vx[k]; P0[1] += pp.vy[k]; P0[2] += pp.vz[k];
+                                         E0 += pp.vx[k] * pp.vx[k] + pp.vy[k] * pp.vy[k] + pp.vz[k] * pp.vz[k]; }
+            run_all(q);
+            for (k = 0; k < pp.n; ++k) { P1[0] += pp.vx[k]; P1[1] += pp.vy[k]; P1[2] += pp.vz[k];
+                                         E1 += pp.vx[k] * pp.vx[k] + pp.vy[k] * pp.vy[k] + pp.vz[k] * pp.vz[k]; }
+            CHECK(fabs(P1[0] - P0[0]) < 1e-9 * pp.n && fabs(P1[1] - P0[1]) < 1e-9 * pp.n && fabs(P1[2] - P0[2]) < 1e-9 * pp.n,
+                  "momentum drift %g %g %g", P1[0] - P0[0], P1[1] - P0[1], P1[2] - P0[2]);
+            CHECK(E1 < E0, "inelastic collisions lose energy");
+            free(mq);
+        }
+    }
+    free(buf); free(ma); free(mb); free(mr);
+}
+
 int main(int argc, char **argv)
 {
     g_quick = argc > 1 && !strcmp(argv[1], "quick");
@@ -391,6 +605,11 @@ int main(int argc, char **argv)
     test_determinism_and_checkpoints();
     test_user_rng();
     test_theory();
+    test_boltzmann_rule();
+    test_boltzmann_collisions();
+    test_boltzmann_haff();
+    test_boltzmann_viscosity();
+    test_boltzmann_determinism();
     printf("%d passed, %d failed\n", g_pass, g_fail);
     return g_fail != 0;
 }
