@@ -574,9 +574,17 @@ static void couette_dsmc__fields(couette_dsmc *s)
         if (c->N1 == 0) continue;
         couette_dsmc__moments(s, 1, I, &n1, u1, &T1);
         if (T1 < 0) { u1[0] = u2[0]; u1[1] = u2[1]; u1[2] = u2[2]; T1 = T2; }
+        /* |u1 - u2|^2 from the layer means is biased by the variance of the two means,
+           d (T1/(m1 N1) + T2/(m2 N2)): about 1 % of T at 100 particles per layer, which
+           (4.18) turns into a shift of chi of 1/(2 mu12 mu21) times that (1.5 % at
+           mu = 1/2). The unbiased estimate is used instead (it may be slightly
+           negative; T12 and zeta12 are linear in it). Likewise 1/T1 in zeta12 gets its
+           first-order bias factor (1 - 2/(d N1)) removed. */
         du2 = (u1[0] - u2[0]) * (u1[0] - u2[0]) + (u1[1] - u2[1]) * (u1[1] - u2[1]) + (u1[2] - u2[2]) * (u1[2] - u2[2]);
+        du2 -= d * (T1 / mu * couette_dsmc__inv_count(s, 1, I) + T2 * couette_dsmc__inv_count(s, 2, I));
         nu = c1 * n2 * COUETTE_DSMC_SQRT(T1 / mu + T2);
-        zeta = nu * (1.0 - c->alpha12) / mp2 * (1.0 + mu * T2 / T1 + 1.5 * mu * du2 / (d * T1));
+        zeta = nu * (1.0 - c->alpha12) / mp2 *
+               (1.0 + (mu * T2 + 1.5 * mu * du2 / d) / T1 * (1.0 - 2.0 / d * couette_dsmc__inv_count(s, 1, I)));
         im[I].f = COUETTE_DSMC_EXP(-0.5 * zeta * dt);
         im[I].gx = (1.0 - im[I].f) * u1[0]; im[I].gy = (1.0 - im[I].f) * u1[1]; im[I].gz = (1.0 - im[I].f) * u1[2];
         im[I].lam = nu * dt;

@@ -207,6 +207,30 @@ static void test_equilibrium(void)
     free(mem);
 }
 
+/* Few particles per layer (50): the layer means of u1 and u2 are noisy, and a naive
+   |u1 - u2|^2 in T12 (4.18) heats the impurity by d (T1/(m1 N1) + T2/(m2 N2)), which
+   the relaxation amplifies by 1/(2 mu12 mu21): chi - 1 = +2.3 % at mu = 0.2 (measured
+   before the fix). With the unbiased estimate the equilibrium chi is 1 within the
+   remaining O(1/N) bias (a few 0.1 % here). */
+static void test_few_per_layer(void)
+{
+    couette_dsmc_config c;
+    couette_dsmc *s;
+    void *mem;
+    couette_dsmc_bulk b;
+    g_group = "equilibrium";
+    couette_dsmc_config_default(&c);
+    c.alpha22 = c.alpha12 = 1.0; c.U = 0.0; c.L = 2.0; c.layers = 100; c.mu = 0.2;
+    c.N2 = c.N1 = 5000;
+    c.t_transient = 10.0; c.t_average = g_quick ? 100.0 : 400.0; c.batches = 8;
+    s = make(&c, &mem);
+    if (!s) { CHECK(0, "init"); return; }
+    run_all(s);
+    CHECK(couette_dsmc_measure(s, 0.8, &b) == COUETTE_DSMC_OK && b.chi.ok, "measure");
+    CHECK(fabs(b.chi.value - 1) < 4 * b.chi.err + 0.004, "50 per layer: chi = %.5f +- %.5f (1)", b.chi.value, b.chi.err);
+    free(mem);
+}
+
 /* Homogeneous cooling state: no walls (periodic), U = 0. The drag gives
    dT/dt = -zeta* nu2 T with nu2 = sqrt(2T) (n = n-bar), i.e. Haff's law
    T(t) = T0 / (1 + zeta0 t/2)^2, zeta0 = zeta* nu2(T0); relaxation conserves T on
@@ -601,6 +625,7 @@ int main(int argc, char **argv)
     test_config();
     test_walls();
     test_equilibrium();
+    test_few_per_layer();
     test_haff();
     test_determinism_and_checkpoints();
     test_user_rng();
