@@ -1,4 +1,4 @@
-# couette: make | make test | make bench | make demo      (see README.md)
+# couette: make | make test | make bench | make demo | make figures    (see README.md)
 CC      ?= cc
 CFLAGS  ?= -O2
 LDLIBS  := -lm
@@ -8,9 +8,9 @@ B       := build
 
 HDR     := couette.h
 DHDR    := couette_dsmc.h
-TESTHDR := tests/reference_data.h
+TESTHDR := tests/reference_data.h tests/ns_data.h
 
-.PHONY: all test bench demo accuracy tables reference clean
+.PHONY: all test bench demo figures accuracy tables reference clean
 
 all: $(B)/coefficients $(B)/couette-sim
 
@@ -52,6 +52,10 @@ $(B)/test_dsmc_sanitize_quick: $(B)/test_dsmc_sanitize
 
 test: $(TESTS) $(B)/couette-sim
 	@sh tests/run_all.sh $(TESTS)
+
+# ---- the paper's figures (gnuplot-nox; FIGURES_QUICK=1 for the few-minute version) ----
+figures: all
+	@sh examples/figures.sh
 
 # ---- benchmarks and reports ----
 $(B)/bench: tests/bench.c tests/bench_baseline.h $(HDR) $(DHDR) | $(B)

@@ -146,6 +146,23 @@ COUETTE_DEF double couette_Hhat(double y, double z);
 /* ---- host gas ---- */
 COUETTE_DEF double couette_zeta_star(double alpha22);             /* (1-alpha22)/2 */
 COUETTE_DEF double couette_a_threshold(int d, double alpha22);    /* eq. (III.15) */
+/* Navier-Stokes estimates of the threshold, a_th^NS = sqrt(d zeta* / (2 eta*)) (the
+   paper's Fig. 2), in the same reduced units (a = (du/dy)/nu2), with the NS
+   coefficients of either
+     COUETTE_NS_KINETIC_MODEL: the kinetic model (1.n) itself, zeta* = (1-alpha)/2 and
+       eta* = 1/(1 + zeta* / 2) (first-order Chapman-Enskog solution of (1.n); the same
+       result as Brey, Dufty & Santos, J. Stat. Phys. 97, 281 (1999)), so that the
+       gap to a_th measures the NS truncation alone; or
+     COUETTE_NS_HARD_SPHERES: the inelastic hard-sphere Boltzmann equation in the
+       first Sonine approximation (Brey, Dufty, Kim & Santos, Phys. Rev. E 58, 4638
+       (1998); Garzo & Dufty, Phys. Rev. E 59, 5895 (1999)): with
+       a2 = 16(1-a)(1-2a^2)/(9 + 24d - (41-8d)a + 30a^2(1-a)),
+       zeta*_0 = (d+2)/(4d) (1-a^2)(1 + 3a2/16), nu_eta* = 3/(4d) (1-a+2d/3)(1+a)(1-a2/32),
+       eta*_0 = 1/(nu_eta* - zeta*_0/2), in units of nu0 = p/eta0 = d/(d+2) nu22; here
+       zeta* = zeta*_0 nu0/nu2 and eta* = eta*_0 nu2/nu0 (nu2 = (1+a)/2 nu22, (3.n)).
+   NaN for bad arguments. */
+enum { COUETTE_NS_KINETIC_MODEL = 0, COUETTE_NS_HARD_SPHERES = 1 };
+COUETTE_DEF double couette_a_threshold_ns(int d, double alpha22, int coefficients);
 
 typedef struct {
     double a, gamma, a_th;
@@ -2199,6 +2216,27 @@ COUETTE_DEF double couette_a_threshold(int d, double alpha22)
     if (couette__check_gas_args(d, alpha22) != COUETTE_OK) return NAN;
     z = 0.5 * (1.0 - alpha22);
     return COUETTE_SQRT(0.5 * d * z) * (1.0 + z);                              /* (III.15) */
+}
+
+COUETTE_DEF double couette_a_threshold_ns(int d, double alpha22, int coefficients)
+{
+    double a = alpha22, z, eta;
+    if (couette__check_gas_args(d, alpha22) != COUETTE_OK) return NAN;
+    if (coefficients == COUETTE_NS_KINETIC_MODEL) {
+        z = 0.5 * (1.0 - a);
+        eta = 1.0 / (1.0 + 0.5 * z);
+    } else if (coefficients == COUETTE_NS_HARD_SPHERES) {
+        double a2 = 16.0 * (1.0 - a) * (1.0 - 2.0 * a * a) /
+                    (9.0 + 24.0 * d - (41.0 - 8.0 * d) * a + 30.0 * a * a * (1.0 - a));
+        double z0 = (d + 2.0) / (4.0 * d) * (1.0 - a) * (1.0 + a) * (1.0 + 3.0 * a2 / 16.0);
+        double nu_eta = 3.0 / (4.0 * d) * (1.0 - a + 2.0 * d / 3.0) * (1.0 + a) * (1.0 - a2 / 32.0);
+        double nu2_nu0 = (1.0 + a) * (d + 2.0) / (2.0 * d);
+        z = z0 / nu2_nu0;
+        eta = nu2_nu0 / (nu_eta - 0.5 * z0);
+    } else {
+        return NAN;
+    }
+    return COUETTE_SQRT(0.5 * d * z / eta);
 }
 
 /* Root function of the gas solve: f(gamma) = a^2(gamma) - a^2, eq. (III.9). The last

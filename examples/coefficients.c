@@ -35,6 +35,9 @@ static void usage(FILE *f)
         "  --a-range A:B:N   N shear rates evenly spaced from A to B\n"
         "  --a2-range A:B:N  N values of a^2 evenly spaced from A to B\n"
         "  --gamma LIST      thermal curvatures gamma (a follows from (III.9))\n"
+        "  --thresholds A:B:N  instead: N values of alpha22 from A to B, columns alpha a_th\n"
+        "                    a_min gamma_min a_th_ns_model a_th_ns_hard_spheres (Fig. 2;\n"
+        "                    the NS estimates are documented in couette.h)\n"
         "other:\n"
         "  --gas             host gas columns only\n"
         "  --info            print a_th, a_min, gamma_min on stderr\n"
@@ -112,7 +115,7 @@ int main(int argc, char **argv)
     static double pts[MAX_POINTS];
     couette_system s = {3, 0.9, -1.0, 1.0, 1.0};
     int npts = -1, kind = 0; /* 0: a, 1: a^2, 2: gamma */
-    int gas_only = 0, info = 0, i, failures = 0;
+    int gas_only = 0, info = 0, i, failures = 0, thresholds = 0;
 
     for (i = 1; i < argc; ++i) {
         const char *o = argv[i], *v = i + 1 < argc ? argv[i + 1] : 0;
@@ -136,6 +139,10 @@ int main(int argc, char **argv)
             npts = parse_list(v, pts, MAX_POINTS);
             kind = !strcmp(o, "--a") ? 0 : !strcmp(o, "--a2") ? 1 : 2;
             if (npts <= 0) { fprintf(stderr, "coefficients: bad list '%s' for %s\n", v, o); return 2; }
+        } else if (!strcmp(o, "--thresholds")) {
+            npts = parse_range(v, pts, MAX_POINTS);
+            thresholds = 1;
+            if (npts <= 0) { fprintf(stderr, "coefficients: bad range '%s' for %s (want START:STOP:N)\n", v, o); return 2; }
         } else if (!strcmp(o, "--a-range") || !strcmp(o, "--a2-range")) {
             npts = parse_range(v, pts, MAX_POINTS);
             kind = !strcmp(o, "--a-range") ? 0 : 1;
@@ -146,6 +153,22 @@ int main(int argc, char **argv)
         }
     }
     if (s.alpha12 < 0) s.alpha12 = s.alpha22;
+    if (thresholds) {
+        printf("alpha\ta_th\ta_min\tgamma_min\ta_th_ns_model\ta_th_ns_hard_spheres\n");
+        for (i = 0; i < npts; ++i) {
+            double am, gm;
+            int st = couette_a_min(s.d, pts[i], &am, &gm);
+            if (st != COUETTE_OK) {
+                fprintf(stderr, "coefficients: alpha22 = %g skipped: %s\n", pts[i], couette_strerror(st));
+                ++failures;
+                continue;
+            }
+            printf("%.17g\t%.17g\t%.17g\t%.17g\t%.17g\t%.17g\n", pts[i], couette_a_threshold(s.d, pts[i]), am, gm,
+                   couette_a_threshold_ns(s.d, pts[i], COUETTE_NS_KINETIC_MODEL),
+                   couette_a_threshold_ns(s.d, pts[i], COUETTE_NS_HARD_SPHERES));
+        }
+        return failures ? 1 : 0;
+    }
     {   /* validate the system once, with the library's own checks */
         couette_impurity probe;
         int st = couette_impurity_at_gamma(&s, 0.0, &probe);

@@ -4,6 +4,7 @@
 #define COUETTE_IMPLEMENTATION
 #include "../couette.h"
 #include "reference_data.h"
+#include "ns_data.h"
 #include <stdio.h>
 #include <string.h>
 
@@ -490,6 +491,34 @@ static void test_contract(void)
     CHECK(couette_zeta_star(0.9) == 0.5 * (1 - 0.9), "zeta*");
 }
 
+/* Navier-Stokes threshold estimates against tests/gen_ns.py; the hard-sphere and
+   model estimates coincide with a_th to first order in 1 - alpha only for the model:
+   a_th^NS(model)/a_th -> 1, a_th^NS(hard spheres)/a_th -> sqrt(3/5) (d = 3), the
+   ratio of the two elastic viscosities in units of nu2. */
+static void test_ns_thresholds(void)
+{
+    size_t i;
+    g_group = "ns";
+    for (i = 0; i < sizeof couette_ns_ref / sizeof couette_ns_ref[0]; ++i) {
+        int d = couette_ns_ref[i].d;
+        double a = couette_ns_ref[i].alpha;
+        CHECK(near(couette_a_threshold_ns(d, a, COUETTE_NS_KINETIC_MODEL), couette_ns_ref[i].model, 4e-16, 1e-300),
+              "model d=%d alpha=%g: %.17g vs %.17g", d, a, couette_a_threshold_ns(d, a, COUETTE_NS_KINETIC_MODEL),
+              couette_ns_ref[i].model);
+        CHECK(near(couette_a_threshold_ns(d, a, COUETTE_NS_HARD_SPHERES), couette_ns_ref[i].hard_spheres, 2e-15, 1e-300),
+              "hard spheres d=%d alpha=%g: %.17g vs %.17g", d, a, couette_a_threshold_ns(d, a, COUETTE_NS_HARD_SPHERES),
+              couette_ns_ref[i].hard_spheres);
+    }
+    {
+        double e = 1e-6, r1 = couette_a_threshold_ns(3, 1 - e, COUETTE_NS_KINETIC_MODEL) / couette_a_threshold(3, 1 - e);
+        double r2 = couette_a_threshold_ns(3, 1 - e, COUETTE_NS_HARD_SPHERES) / couette_a_threshold(3, 1 - e);
+        CHECK(near(r1, 1.0, 1e-6, 0), "quasi-elastic model ratio %.9f", r1);
+        CHECK(near(r2, sqrt(0.6), 1e-5, 0), "quasi-elastic hard-sphere ratio %.9f vs sqrt(3/5)", r2);
+    }
+    CHECK(isnan(couette_a_threshold_ns(3, 0.9, 7)) && isnan(couette_a_threshold_ns(4, 0.9, 0)) &&
+          isnan(couette_a_threshold_ns(3, NAN, 1)) && isnan(couette_a_threshold_ns(3, 0.0, 1)), "NaN on bad input");
+}
+
 int main(void)
 {
     test_special();
@@ -500,6 +529,7 @@ int main(void)
     test_amin();
     test_impurity();
     test_threshold();
+    test_ns_thresholds();
     test_lambda1_correction();
     test_contract();
     printf("%d passed, %d failed\n", g_pass, g_fail);

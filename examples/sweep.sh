@@ -1,0 +1,89 @@
+#!/bin/sh
+# The DSMC sweep behind the README's comparison table and the figures: the paper's
+# nine systems (alpha in {1, 0.9, 0.8}, mu in {0.5, 1, 2}, omega = 1) at U = 10 and
+# L = 2 ... 20 (a > a_th), plus U = 5, 3 at L = 20 (the continued side a < a_th for
+# the inelastic gases). Each point is one build/couette-sim run; its summary goes to
+# examples/figures/runs/<point>.tsv and finished points are skipped, so an interrupted
+# sweep continues where it stopped. Then all points are collected into
+# examples/figures/dsmc_points.tsv.
+#
+#   examples/sweep.sh              full size (about 3 core-hours)
+#   FIGURES_QUICK=1 examples/sweep.sh   small (a few minutes), into build/figures-quick/
+#   FIGURES_DIR=dir                output directory instead
+#   FIGURES_JOBS=2                 runs in parallel
+set -eu
+cd "$(dirname "$0")/.."
+SIM=build/couette-sim
+[ -x "$SIM" ] || { echo "sweep: $SIM missing; run make first" >&2; exit 1; }
+if [ "${FIGURES_QUICK:-0}" = 1 ]; then
+    OUT=${FIGURES_DIR:-build/figures-quick}
+    POINTS="10:3.25 10:8 4:20"
+else
+    OUT=${FIGURES_DIR:-examples/figures}
+    POINTS="10:2 10:3.25 10:5 10:8 10:13 10:20 5:20 3:20"
+fi
+JOBS=${FIGURES_JOBS:-1}
+mkdir -p "$OUT/runs"
+
+# one line per run: alpha mu L U
+list() {
+    for alpha in 1 0.9 0.8; do
+        for mu in 0.5 1 2; do
+            for p in $POINTS; do
+                echo "$alpha $mu ${p#*:} ${p%%:*}"
+            done
+        done
+    done
+}
+
+run_one() {
+    alpha=$1; mu=$2; L=$3; U=$4
+    tag="a${alpha}_mu${mu}_L${L}_U${U}"
+    f="$OUT/runs/$tag.tsv"
+    [ -s "$f" ] && return 0
+    # particles N per species; layers of 0.02 l-bar (the paper's), widened where
+    # needed to keep >= 200 particles per layer (the stepper's fields are layer means,
+    # with an O(1/N_layer) bias; see couette_dsmc.h); transient ~0.5 L^2 to the steady
+    # state, then the averaging time
+    if [ "${FIGURES_QUICK:-0}" = 1 ]; then
+        set -- $(awk -v L="$L" 'BEGIN { n = 8000; m = int(L / 0.02 + 0.5); if (m > n / 50) m = int(n / 50);
+                                         printf "%d %d %g %g", n, m, 5 + 0.1 * L * L, 15 }')
+    else
+        set -- $(awk -v L="$L" 'BEGIN { n = 5000 * L; if (n < 50000) n = 50000; m = int(L / 0.02 + 0.5);
+                                         if (m > n / 200) m = int(n / 200); printf "%d %d %g %g", n, m, 30 + 0.5 * L * L, 150 }')
+    fi
+    "$SIM" --quiet --alpha22 "$alpha" --mu "$mu" --omega 1 --L "$L" --U "$U" --N2 "$1" --N1 "$1" --layers "$2" \
+        --t-transient "$3" --t-average "$4" --batches 10 --seed 1 \
+        --checkpoint "$OUT/runs/$tag.ckpt" --checkpoint-every 300 >"$f.part" 2>"$OUT/runs/$tag.err" \
+        && mv "$f.part" "$f" && rm -f "$OUT/runs/$tag.ckpt"
+    echo "sweep: $tag done" >&2
+}
+
+if [ "$JOBS" -gt 1 ]; then
+    export OUT FIGURES_QUICK SIM
+    list | xargs -P "$JOBS" -n 4 sh -c "$(sed -n '/^run_one()/,/^}/p' "$0"); run_one \"\$@\"" sh
+else
+    list | while read -r alpha mu L U; do run_one "$alpha" "$mu" "$L" "$U"; done
+fi
+
+# collect: one row per point, dsmc value, error and theory for each quantity (by name)
+Q="a gamma chi n1_n2 u1_minus_u2 eta1 N1 M1 lambda1 phi1 eta lambda phi a_spread gamma_spread p2_spread p1_spread"
+{
+    printf 'alpha\tmu\tomega\tL\tU'
+    for q in $Q; do printf '\t%s\t%s_err\t%s_theory' "$q" "$q" "$q"; done
+    printf '\n'
+    list | while read -r alpha mu L U; do
+        f="$OUT/runs/a${alpha}_mu${mu}_L${L}_U${U}.tsv"
+        [ -s "$f" ] || continue
+        awk -v A="$alpha" -v M="$mu" -v L="$L" -v U="$U" -v Q="$Q" -F '\t' '
+            NR > 1 { v[$1] = $2; e[$1] = $3; t[$1] = $4 }
+            END {
+                n = split(Q, q, " "); row = ""
+                for (i = 1; i <= n; ++i)
+                    row = row sprintf("\t%s\t%s\t%s", (q[i] in v) ? v[q[i]] : "-",
+                                      (q[i] in v) ? e[q[i]] : "-", (q[i] in v) ? t[q[i]] : "-")
+                printf "%s\t%s\t1\t%s\t%s%s\n", A, M, L, U, row
+            }' "$f"
+    done
+} >"$OUT/dsmc_points.tsv"
+echo "sweep: $(($(wc -l <"$OUT/dsmc_points.tsv") - 1)) points in $OUT/dsmc_points.tsv" >&2
