@@ -8,7 +8,7 @@ B       := build
 
 HDR     := couette.h
 DHDR    := couette_dsmc.h
-TESTHDR := tests/reference_data.h tests/ns_data.h
+TESTHDR := tests/reference_data.h tests/ns_data.h tests/check.h
 
 .PHONY: all test bench demo figures accuracy tables reference clean
 
@@ -39,11 +39,11 @@ $(B)/test_static: tests/static_a.c tests/static_b.c $(HDR) | $(B)
 	$(CC) $(CFLAGS) -std=c99 $(WARN) -o $@ tests/static_a.c tests/static_b.c $(LDLIBS)
 
 # the DSMC physics runs take a minute; the C11 and sanitizer builds run them smaller
-$(B)/test_dsmc: tests/test_dsmc.c $(HDR) $(DHDR) | $(B)
+$(B)/test_dsmc: tests/test_dsmc.c tests/check.h $(HDR) $(DHDR) | $(B)
 	$(CC) $(CFLAGS) -std=c99 $(WARN) -o $@ $< $(LDLIBS)
-$(B)/test_dsmc_c11: tests/test_dsmc.c $(HDR) $(DHDR) | $(B)
+$(B)/test_dsmc_c11: tests/test_dsmc.c tests/check.h $(HDR) $(DHDR) | $(B)
 	$(CC) $(CFLAGS) -std=c11 $(WARN) -o $@ $< $(LDLIBS)
-$(B)/test_dsmc_sanitize: tests/test_dsmc.c $(HDR) $(DHDR) | $(B)
+$(B)/test_dsmc_sanitize: tests/test_dsmc.c tests/check.h $(HDR) $(DHDR) | $(B)
 	$(CC) $(SAN) -O2 -std=c99 $(WARN) -o $@ $< $(LDLIBS)
 $(B)/test_dsmc_c11_quick: $(B)/test_dsmc_c11
 	printf '#!/bin/sh\nexec %s quick\n' "$$(pwd)/$<" > $@ && chmod +x $@

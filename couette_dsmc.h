@@ -41,7 +41,12 @@
        estimate from the layer's N particles; its variance (T/(mN) per component) is
        subtracted from the drawn one, which makes the expected energy after
        relaxation exact (otherwise layers of few particles heat spuriously, at a
-       relative rate nu/N, and hot rarefied regions run away);
+       relative rate nu/N, and hot rarefied regions run away). Likewise |u1 - u2|^2
+       in (4.18) and (4.1) is the unbiased estimate from the two layer means. What
+       remains is an O(1/N) bias of the fields (relaxed particles are correlated
+       through the shared estimated centre): at N = 25 per layer T is 1 % low and chi
+       0.6 % low at equilibrium, falling as 1/N (about 0.1 % at N = 200); keep
+       N >= 200 per layer for sub-percent work;
      * drag (MC2): v -> u_i + exp(-zeta_i2 dt/2)(v - u_i), zeta_i2 from (4.1) with its
        (u_i - u_j)^2 term;
      * free flight y -> y + v_y dt; a particle that reaches a wall is re-emitted by
@@ -60,7 +65,7 @@
    takes the bulk (the central fraction of the channel), builds s(y) = int nu2 dy
    from the measured fields, fits u_2x(s) and T_2(s) with polynomials of degree 4
    (as the paper), and gives a = du/ds, gamma = -(1/2m2) d^2T/ds^2 (their means over
-   the bulk, and their spread there), chi, n1/n2, |u1 - u2| and eta1, N1, M1, lambda1,
+   the bulk, and their spread there, and that of p1, p2), chi, n1/n2, |u1 - u2| and eta1, N1, M1, lambda1,
    phi1 (and the gas's eta, lambda, phi) from their definitions (III.26)-(III.28)
    with the measured fluxes, fields and fitted gradients. Errors: batch means.
 */
@@ -848,6 +853,25 @@ static void couette_dsmc__kick(double *vx, double *vy, double *vz, const double 
     *vx += k * e[0]; *vy += k * e[1]; *vz += k * e[2];
 }
 
+/* NTC candidate count: the expected number, rounded up or down at random (unbiased) */
+static long couette_dsmc__candidates(couette_dsmc *s, double expect)
+{
+    long nc = (long)expect;
+    if (couette_dsmc__uniform(s) <= expect - (double)nc) ++nc;
+    return nc;
+}
+
+/* A candidate pair with relative velocity g: raises the cell's running g_max, accepts
+   with probability |g|/g_max; then returns sigma . g >= 0 and sigma (e), else -1. */
+static double couette_dsmc__accept(couette_dsmc *s, double gx, double gy, double gz, double *gmax, double e[3])
+{
+    double gv[3], gn = COUETTE_DSMC_SQRT(gx * gx + gy * gy + gz * gz);
+    if (gn > *gmax) *gmax = gn;
+    if (couette_dsmc__uniform(s) * *gmax > gn || gn == 0) return -1.0;
+    gv[0] = gx; gv[1] = gy; gv[2] = gz;
+    return couette_dsmc__normal_dir(s, gv, gn, e);
+}
+
 static void couette_dsmc__collide(couette_dsmc *s)
 {
     const couette_dsmc_config *c = &s->cfg;
@@ -866,22 +890,15 @@ static void couette_dsmc__collide(couette_dsmc *s)
     const int32_t *st1 = c->N1 ? COUETTE_DSMC__CPTR(s, s->off_start[1], int32_t) : 0;
     for (I = 0; I < M; ++I) {
         long n2 = st2[I + 1] - st2[I], n1 = c->N1 ? st1[I + 1] - st1[I] : 0, nc, q;
-        double expect;
         if (n2 >= 2) {                                            /* gas-gas */
             double *g = gm + I;
-            expect = 0.5 * (double)n2 * (double)(n2 - 1) * K22 * *g;
-            nc = (long)expect;
-            if (couette_dsmc__uniform(s) <= expect - nc) ++nc;  /* unbiased rounding */
+            nc = couette_dsmc__candidates(s, 0.5 * (double)n2 * (double)(n2 - 1) * K22 * *g);
             s->ncand[2] += (uint64_t)nc;
             for (q = 0; q < nc; ++q) {
                 uint32_t r1 = couette_dsmc__index(s, (uint32_t)n2), r2 = couette_dsmc__index(s, (uint32_t)n2 - 1);
                 int32_t a = i2[st2[I] + r1], b = i2[st2[I] + r2 + (r2 >= r1)];
-                double gv[3], gn, e[3], sg;
-                gv[0] = X2[a] - X2[b]; gv[1] = Y2[a] - Y2[b]; gv[2] = Z2[a] - Z2[b];
-                gn = COUETTE_DSMC_SQRT(gv[0] * gv[0] + gv[1] * gv[1] + gv[2] * gv[2]);
-                if (gn > *g) *g = gn;
-                if (couette_dsmc__uniform(s) * *g > gn || gn == 0) continue;
-                sg = couette_dsmc__normal_dir(s, gv, gn, e);
+                double e[3], sg = couette_dsmc__accept(s, X2[a] - X2[b], Y2[a] - Y2[b], Z2[a] - Z2[b], g, e);
+                if (sg < 0) continue;
                 couette_dsmc__kick(X2 + a, Y2 + a, Z2 + a, e, -f22 * sg);
                 couette_dsmc__kick(X2 + b, Y2 + b, Z2 + b, e, f22 * sg);
                 s->ncoll[2]++;
@@ -889,19 +906,13 @@ static void couette_dsmc__collide(couette_dsmc *s)
         }
         if (n1 >= 1 && n2 >= 1) {                                 /* impurity-gas */
             double *g = gm + (M + 1) + I;
-            expect = (double)n1 * (double)n2 * K12 * *g;
-            nc = (long)expect;
-            if (couette_dsmc__uniform(s) <= expect - nc) ++nc;
+            nc = couette_dsmc__candidates(s, (double)n1 * (double)n2 * K12 * *g);
             s->ncand[1] += (uint64_t)nc;
             for (q = 0; q < nc; ++q) {
                 int32_t a = i1[st1[I] + couette_dsmc__index(s, (uint32_t)n1)];
                 int32_t b = i2[st2[I] + couette_dsmc__index(s, (uint32_t)n2)];
-                double gv[3], gn, e[3], sg;
-                gv[0] = X1[a] - X2[b]; gv[1] = Y1[a] - Y2[b]; gv[2] = Z1[a] - Z2[b];
-                gn = COUETTE_DSMC_SQRT(gv[0] * gv[0] + gv[1] * gv[1] + gv[2] * gv[2]);
-                if (gn > *g) *g = gn;
-                if (couette_dsmc__uniform(s) * *g > gn || gn == 0) continue;
-                sg = couette_dsmc__normal_dir(s, gv, gn, e);
+                double e[3], sg = couette_dsmc__accept(s, X1[a] - X2[b], Y1[a] - Y2[b], Z1[a] - Z2[b], g, e);
+                if (sg < 0) continue;
                 couette_dsmc__kick(X1 + a, Y1 + a, Z1 + a, e, -f12 * sg);
                 s->ncoll[1]++;
             }

@@ -8,21 +8,9 @@
 #include <stdio.h>
 #include <string.h>
 
-static int g_pass, g_fail;
-static const char *g_group = "";
+#include "check.h"
 
 #define NELEM(a) ((int)(sizeof(a) / sizeof((a)[0])))
-#define CHECK(cond, ...)                                                              \
-    do {                                                                              \
-        if (cond) {                                                                   \
-            ++g_pass;                                                                 \
-        } else {                                                                      \
-            ++g_fail;                                                                 \
-            printf("FAIL [%s] %s:%d: ", g_group, __FILE__, __LINE__);                 \
-            printf(__VA_ARGS__);                                                      \
-            printf("\n");                                                             \
-        }                                                                             \
-    } while (0)
 
 /* |got - want| <= rel |want| + abs_ ; NaN never passes */
 static int near(double got, double want, double rel, double abs_)

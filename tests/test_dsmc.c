@@ -10,20 +10,10 @@
 #include <stdlib.h>
 #include <string.h>
 
-static int g_pass, g_fail, g_quick;
-#define M_PI_LOCAL 3.14159265358979323846
-static const char *g_group = "";
+#include "check.h"
 
-#define CHECK(cond, ...)                                                   \
-    do {                                                                   \
-        if (cond) ++g_pass;                                                \
-        else {                                                             \
-            ++g_fail;                                                      \
-            printf("FAIL [%s] %s:%d: ", g_group, __FILE__, __LINE__);      \
-            printf(__VA_ARGS__);                                           \
-            printf("\n");                                                  \
-        }                                                                  \
-    } while (0)
+static int g_quick;
+#define M_PI_LOCAL 3.14159265358979323846
 
 static couette_dsmc *make(const couette_dsmc_config *c, void **mem)
 {
@@ -287,23 +277,20 @@ static void test_haff(void)
     free(mem);
 }
 
-static void test_determinism_and_checkpoints(void)
+/* Runs c to the end three ways: straight (a), the same again (b), and stopped at step
+   `stop`, checkpointed, loaded into fresh memory and finished (r); all three must end
+   in bitwise the same state and give the same measurement. */
+static void check_replay(const couette_dsmc_config *c, long stop)
 {
-    couette_dsmc_config c;
     couette_dsmc *a, *b, *r;
     void *ma, *mb, *mr, *buf;
-    size_t n, ck;
+    size_t n = couette_dsmc_memory_size(c), ck;
     couette_dsmc_bulk ba, br;
-    g_group = "checkpoint";
-    couette_dsmc_config_default(&c);
-    c.N2 = c.N1 = 5000; c.t_transient = 1.0; c.t_average = 2.0; c.batches = 4;
-    a = make(&c, &ma);
-    b = make(&c, &mb);
-    if (!a || !b) { CHECK(0, "init"); return; }
-    n = couette_dsmc_memory_size(&c);
+    a = make(c, &ma);
+    b = make(c, &mb);
+    if (!a || !b) { CHECK(0, "init"); free(ma); free(mb); return; }
     run_all(a);
-    /* b: half way, checkpoint, load into fresh memory, finish there */
-    couette_dsmc_advance(b, couette_dsmc_total_steps(b) / 2);
+    couette_dsmc_advance(b, stop);
     ck = couette_dsmc_checkpoint_size(b);
     buf = malloc(ck);
     mr = malloc(n);
@@ -317,18 +304,38 @@ static void test_determinism_and_checkpoints(void)
     couette_dsmc_measure(r, 0.5, &br);
     CHECK(ba.chi.value == br.chi.value && ba.chi.err == br.chi.err && ba.a.value == br.a.value &&
           ba.eta1.value == br.eta1.value && ba.phi1.err == br.phi1.err, "the same measurement");
-    {   /* a different seed gives a different run */
+    free(buf); free(ma); free(mb); free(mr);
+}
+
+static void test_determinism_and_checkpoints(void)
+{
+    couette_dsmc_config c;
+    couette_dsmc *a, *x;
+    void *ma, *mr, *buf;
+    size_t n, ck;
+    g_group = "checkpoint";
+    couette_dsmc_config_default(&c);
+    c.N2 = c.N1 = 5000; c.t_transient = 1.0; c.t_average = 2.0; c.batches = 4;
+    check_replay(&c, 500);
+    a = make(&c, &ma);
+    if (!a) { CHECK(0, "init"); return; }
+    n = couette_dsmc_memory_size(&c);
+    couette_dsmc_advance(a, 200);
+    {   /* a different seed gives a different state */
         couette_dsmc_config c2 = c;
         void *m2;
         couette_dsmc *s2;
         c2.seed = 2;
         s2 = make(&c2, &m2);
-        if (s2) { run_all(s2); CHECK(memcmp(a, s2, n) != 0, "another seed"); free(m2); }
+        if (s2) { couette_dsmc_advance(s2, 200); CHECK(memcmp(a, s2, n) != 0, "another seed"); free(m2); }
     }
     /* bad images */
+    ck = couette_dsmc_checkpoint_size(a);
+    buf = malloc(ck);
+    mr = malloc(n);
+    CHECK(couette_dsmc_checkpoint_save(a, buf, ck) == COUETTE_DSMC_OK, "save");
     {
         couette_dsmc_config cc;
-        couette_dsmc *x;
         unsigned char *bb = (unsigned char *)buf;
         CHECK(couette_dsmc_checkpoint_config(buf, ck, &cc) == COUETTE_DSMC_OK && cc.N2 == c.N2, "config from image");
         CHECK(couette_dsmc_checkpoint_load(buf, ck - 1, mr, n, 0, 0, &x) == COUETTE_DSMC_EFORMAT, "truncated");
@@ -343,7 +350,7 @@ static void test_determinism_and_checkpoints(void)
         CHECK(couette_dsmc_checkpoint_config(buf, ck, &cc) == COUETTE_DSMC_EFORMAT, "foreign file");
         CHECK(couette_dsmc_checkpoint_load(0, ck, mr, n, 0, 0, &x) == COUETTE_DSMC_EFORMAT, "NULL");
     }
-    free(buf); free(ma); free(mb); free(mr);
+    free(buf); free(ma); free(mr);
 }
 
 /* a user generator (the built-in one, called through the callback) gives the same run */
@@ -571,28 +578,11 @@ static void test_boltzmann_viscosity(void)
 static void test_boltzmann_determinism(void)
 {
     couette_dsmc_config c;
-    couette_dsmc *a, *b, *r;
-    void *ma, *mb, *mr, *buf;
-    size_t n, ck;
     g_group = "boltzmann";
     couette_dsmc_config_default(&c);
     c.model = COUETTE_DSMC_BOLTZMANN;
     c.N2 = c.N1 = 5000; c.t_transient = 1.0; c.t_average = 2.0; c.batches = 4;
-    a = make(&c, &ma);
-    b = make(&c, &mb);
-    if (!a || !b) { CHECK(0, "init"); return; }
-    n = couette_dsmc_memory_size(&c);
-    run_all(a);
-    couette_dsmc_advance(b, couette_dsmc_total_steps(b) / 3);
-    ck = couette_dsmc_checkpoint_size(b);
-    buf = malloc(ck);
-    mr = malloc(n);
-    couette_dsmc_checkpoint_save(b, buf, ck);
-    CHECK(couette_dsmc_checkpoint_load(buf, ck, mr, n, 0, 0, &r) == COUETTE_DSMC_OK, "load");
-    run_all(r);
-    run_all(b);
-    CHECK(memcmp(a, b, n) == 0, "same seed: bitwise the same state");
-    CHECK(memcmp(a, r, n) == 0, "checkpoint-resume: bitwise the same state");
+    check_replay(&c, 333);
     {   /* momentum conservation in gas-gas collisions: free flight and walls only
            change it (U = 0, periodic: no walls), so the total momentum is constant */
         couette_dsmc_config p = c;
@@ -616,7 +606,6 @@ static void test_boltzmann_determinism(void)
             free(mq);
         }
     }
-    free(buf); free(ma); free(mb); free(mr);
 }
 
 int main(int argc, char **argv)

@@ -1,0 +1,22 @@
+/* The tests' one assertion: counts passes and failures, prints each failure with its
+   group, file and line; main() ends with printf("%d passed, %d failed\n", ...). */
+#ifndef COUETTE_TESTS_CHECK_H
+#define COUETTE_TESTS_CHECK_H
+#include <stdio.h>
+
+static int g_pass, g_fail;
+static const char *g_group = "";
+
+#define CHECK(cond, ...)                                                   \
+    do {                                                                   \
+        if (cond) {                                                        \
+            ++g_pass;                                                      \
+        } else {                                                           \
+            ++g_fail;                                                      \
+            printf("FAIL [%s] %s:%d: ", g_group, __FILE__, __LINE__);      \
+            printf(__VA_ARGS__);                                           \
+            printf("\n");                                                  \
+        }                                                                  \
+    } while (0)
+
+#endif
