@@ -3,8 +3,10 @@
 # nine systems (alpha in {1, 0.9, 0.8}, mu in {0.5, 1, 2}, omega = 1) at U = 10 and
 # L = 2 ... 20 (a > a_th), plus U = 5, 3 at L = 20 (the continued side a < a_th for
 # the inelastic gases). Each point is one build/couette-sim run; its summary goes to
-# examples/figures/runs/<point>.tsv and finished points are skipped, so an interrupted
-# sweep continues where it stopped. Then all points are collected into
+# examples/figures/runs/<point>.tsv; finished points are skipped and an interrupted
+# run resumes from its checkpoint, so a stopped sweep continues where it stopped
+# (several sweeps may share the directory: a lock per point). Then all points are
+# collected into
 # examples/figures/dsmc_points.tsv.
 #
 #   examples/sweep.sh              full size (about 3 core-hours)
@@ -40,7 +42,17 @@ run_one() {
     alpha=$1; mu=$2; L=$3; U=$4
     tag="a${alpha}_mu${mu}_L${L}_U${U}"
     f="$OUT/runs/$tag.tsv"
+    ck="$OUT/runs/$tag.ckpt"
+    lock="$OUT/runs/$tag.lock"
     [ -s "$f" ] && return 0
+    # one sweep per point: several sweeps (or FIGURES_JOBS) can share the directory;
+    # a lock left by a killed sweep (its process gone) is taken over
+    if ! mkdir "$lock" 2>/dev/null; then
+        pid=$(cat "$lock/pid" 2>/dev/null || echo "")
+        if [ -n "$pid" ] && kill -0 "$pid" 2>/dev/null; then return 0; fi
+        rm -rf "$lock"; mkdir "$lock" 2>/dev/null || return 0
+    fi
+    sh -c 'echo $PPID' >"$lock/pid"
     # particles N per species; layers of 0.02 l-bar (the paper's), widened where
     # needed to keep >= 200 particles per layer (the stepper's fields are layer means,
     # with an O(1/N_layer) bias; see couette_dsmc.h); transient ~0.5 L^2 to the steady
@@ -52,11 +64,15 @@ run_one() {
         set -- $(awk -v L="$L" 'BEGIN { n = 5000 * L; if (n < 50000) n = 50000; m = int(L / 0.02 + 0.5);
                                          if (m > n / 200) m = int(n / 200); printf "%d %d %g %g", n, m, 30 + 0.5 * L * L, 150 }')
     fi
-    "$SIM" --quiet --alpha22 "$alpha" --mu "$mu" --omega 1 --L "$L" --U "$U" --N2 "$1" --N1 "$1" --layers "$2" \
-        --t-transient "$3" --t-average "$4" --batches 10 --seed 1 \
-        --checkpoint "$OUT/runs/$tag.ckpt" --checkpoint-every 300 >"$f.part" 2>"$OUT/runs/$tag.err" \
-        && mv "$f.part" "$f" && rm -f "$OUT/runs/$tag.ckpt"
-    echo "sweep: $tag done" >&2
+    if [ -s "$ck" ]; then     # an interrupted run continues from its checkpoint
+        "$SIM" --quiet --resume "$ck" --checkpoint "$ck" --checkpoint-every 300 >"$f.part" 2>"$OUT/runs/$tag.err"
+    else
+        "$SIM" --quiet --alpha22 "$alpha" --mu "$mu" --omega 1 --L "$L" --U "$U" --N2 "$1" --N1 "$1" --layers "$2" \
+            --t-transient "$3" --t-average "$4" --batches 10 --seed 1 \
+            --checkpoint "$ck" --checkpoint-every 300 >"$f.part" 2>"$OUT/runs/$tag.err"
+    fi && mv "$f.part" "$f" && rm -f "$ck" && echo "sweep: $tag done" >&2 ||
+        echo "sweep: $tag FAILED (see $OUT/runs/$tag.err)" >&2
+    rm -rf "$lock"
 }
 
 if [ "$JOBS" -gt 1 ]; then
