@@ -87,28 +87,32 @@ do for [F in "fig03_kinetic fig11_boltzmann"] {
 # ---------------------------------------------------------------- Fig. 4: gamma
 set terminal pngcairo enhanced size 800,600 font FONT linewidth 1.5
 set output dir."/fig04_gamma.png"
+set title "Fig. 4: thermal curvature {/Symbol g} of the gas, eq. (III.9)\nlines: theory; symbols: DSMC ({/Symbol m} = 1 runs); grey: continued branch" font "DejaVu Sans,12"
 set xlabel "a^2"
 set ylabel "{/Symbol g}"
 set xrange [0:xmax]
 set yrange [*:*]
 set key default
-set key top left box opaque font "DejaVu Sans,11"
+set key top left box opaque font "DejaVu Sans,11" samplen 3
 set arrow 1 from ath2_09, graph 0 to ath2_09, graph 1 nohead dt 3 lc rgb cb
 set arrow 2 from ath2_08, graph 0 to ath2_08, graph 1 nohead dt 3 lc rgb cc
 set obj 1 rect from 0, graph 0 to ath2_08, graph 1 fc rgb grey fs solid noborder behind
-set label 1 "continued\n({/Symbol g} < 0)" at ath2_08 * 0.5, graph 0.93 center font "DejaVu Sans,10" tc rgb "#555555"
 set xzeroaxis lt 1 lc rgb "#999999"
-plot th("1", "1") using "a2":"gamma" with lines lw 2 dt 1 lc rgb ca title "{/Symbol a} = 1, theory", \
+plot NaN with linespoints lw 2 dt 1 pt 7 ps 1.1 lc rgb ca title "{/Symbol a} = 1", \
+     NaN with linespoints lw 2 dt 2 pt 5 ps 1.1 lc rgb cb title "{/Symbol a} = 0.9", \
+     NaN with linespoints lw 2 dt 3 pt 9 ps 1.3 lc rgb cc title "{/Symbol a} = 0.8", \
+     th("1", "1") using "a2":"gamma" with lines lw 2 dt 1 lc rgb ca notitle, \
      pts using (is($1, 1) && is($2, 1) ? column("a")**2 : NaN):"gamma":(2 * column("a") * column("a_err")):"gamma_err" \
-         with xyerrorbars pt 7 ps 1.1 lc rgb ca title "{/Symbol a} = 1, DSMC", \
-     th("0.9", "1") using "a2":"gamma" with lines lw 2 dt 2 lc rgb cb title "{/Symbol a} = 0.9, theory", \
+         with xyerrorbars pt 7 ps 1.1 lc rgb ca notitle, \
+     th("0.9", "1") using "a2":"gamma" with lines lw 2 dt 2 lc rgb cb notitle, \
      thc("0.9", "1") using "a2":"gamma" with lines lw 1 dt 2 lc rgb cb notitle, \
      pts using (is($1, 0.9) && is($2, 1) ? column("a")**2 : NaN):"gamma":(2 * column("a") * column("a_err")):"gamma_err" \
-         with xyerrorbars pt 5 ps 1.1 lc rgb cb title "{/Symbol a} = 0.9, DSMC", \
-     th("0.8", "1") using "a2":"gamma" with lines lw 2 dt 3 lc rgb cc title "{/Symbol a} = 0.8, theory", \
+         with xyerrorbars pt 5 ps 1.1 lc rgb cb notitle, \
+     th("0.8", "1") using "a2":"gamma" with lines lw 2 dt 3 lc rgb cc notitle, \
      thc("0.8", "1") using "a2":"gamma" with lines lw 1 dt 3 lc rgb cc notitle, \
      pts using (is($1, 0.8) && is($2, 1) ? column("a")**2 : NaN):"gamma":(2 * column("a") * column("a_err")):"gamma_err" \
-         with xyerrorbars pt 9 ps 1.3 lc rgb cc title "{/Symbol a} = 0.8, DSMC"
+         with xyerrorbars pt 9 ps 1.3 lc rgb cc notitle
+unset title
 unset arrow 1; unset arrow 2; unset obj 1; unset label 1; unset xzeroaxis
 
 # ---------------------------------------------------------------- Figs. 5-10
