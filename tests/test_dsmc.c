@@ -575,6 +575,32 @@ static void test_boltzmann_viscosity(void)
     free(mem);
 }
 
+/* A mechanically equivalent impurity (mu = omega = 1, alpha12 = alpha22) in the
+   Boltzmann mode is a labelled gas particle: the Boltzmann-Lorentz equation is then
+   solved by f1 = (n1-bar/n2-bar) f2, so chi = 1, n1/n2 = 1, u1 = u2 and eta1 = eta
+   (nu1 = nu2) in the sheared, inelastic flow. */
+static void test_boltzmann_equivalent_impurity(void)
+{
+    couette_dsmc_config c;
+    couette_dsmc *s;
+    void *mem;
+    couette_dsmc_bulk b;
+    g_group = "boltzmann";
+    couette_dsmc_config_default(&c);
+    c.model = COUETTE_DSMC_BOLTZMANN; c.mu = 1.0; c.omega = 1.0; c.alpha22 = c.alpha12 = 0.8;
+    c.N2 = c.N1 = g_quick ? 20000 : 50000;
+    c.t_transient = 10; c.t_average = g_quick ? 20 : 60; c.batches = 6;
+    s = make(&c, &mem);
+    if (!s) { CHECK(0, "init"); return; }
+    run_all(s);
+    CHECK(couette_dsmc_measure(s, 0.5, &b) == COUETTE_DSMC_OK && b.chi.ok && b.eta1.ok, "measure");
+    CHECK(fabs(b.chi.value - 1) < 4 * b.chi.err + 0.003, "chi = %.5f +- %.5f (1)", b.chi.value, b.chi.err);
+    CHECK(fabs(b.n1_n2.value - 1) < 4 * b.n1_n2.err + 0.003, "n1/n2 = %.5f +- %.5f (1)", b.n1_n2.value, b.n1_n2.err);
+    CHECK(fabs(b.eta1.value / b.eta.value - 1) < 4 * (b.eta1.err + b.eta.err) / b.eta.value + 0.005,
+          "eta1 = %.5f +- %.5f, eta = %.5f +- %.5f", b.eta1.value, b.eta1.err, b.eta.value, b.eta.err);
+    free(mem);
+}
+
 static void test_boltzmann_determinism(void)
 {
     couette_dsmc_config c;
@@ -623,6 +649,7 @@ int main(int argc, char **argv)
     test_boltzmann_collisions();
     test_boltzmann_haff();
     test_boltzmann_viscosity();
+    test_boltzmann_equivalent_impurity();
     test_boltzmann_determinism();
     printf("%d passed, %d failed\n", g_pass, g_fail);
     return g_fail != 0;
