@@ -57,9 +57,13 @@ do for [F in "fig03_kinetic fig11_boltzmann"] {
     if (F eq "fig11_boltzmann") { out = "fig11_boltzmann_profiles.png"; ttl = "Fig. 11: Boltzmann DSMC (hard spheres), {/Symbol a} = 0.9, {/Symbol m} = 2, {/Symbol w} = 1, L = 7.14, U = 10" }
     t1 = dir."/".F."_t1.tsv"
     st = dir."/".F."_steady.tsv"
-    set terminal pngcairo enhanced size 800,900 font FONT linewidth 1.5
+    set terminal pngcairo enhanced size 800,1200 font FONT linewidth 1.5
     set output dir."/".out
-    set multiplot layout 2,1 title ttl font "DejaVu Sans,12"
+    stats st using "y" nooutput
+    yb = 0.5 * STATS_max                           # the bulk: |y| < L/4
+    set obj 2 rect from -yb, graph 0 to yb, graph 1 fc rgb "#f2f2f2" fs solid noborder behind
+    set label 3 "bulk" at 0, graph 0.93 center front font "DejaVu Sans,10" tc rgb "#777777"
+    set multiplot layout 3,1 title ttl font "DejaVu Sans,12"
     set xlabel "y / ℓ̄"
     set autoscale xfix
     set offsets graph 0.03, graph 0.03, graph 0.05, graph 0.05
@@ -67,7 +71,7 @@ do for [F in "fig03_kinetic fig11_boltzmann"] {
     set yrange [*:*]
     set ylabel "p_i / (n̄_i T_w)"
     set key default
-    set key top center horizontal box opaque font "DejaVu Sans,11" maxrows 2 width -2
+    set key at graph 0.5, graph 0.45 center horizontal box opaque font "DejaVu Sans,11" maxrows 2 width -2
     plot t1 using "y":"p_2" with points pt 6 ps 1.2 lc rgb c1 title "gas, t ≈ τ̄", \
          t1 using "y":"p_1" with points pt 8 ps 1.2 lc rgb c2 title "impurity, t ≈ τ̄", \
          st using "y":"p_2" with points pt 7 ps 1.0 lc rgb c1 title "gas, steady state", \
@@ -79,7 +83,16 @@ do for [F in "fig03_kinetic fig11_boltzmann"] {
          t1 using "y":"ux_1" with points pt 8 ps 1.2 lc rgb c2 title "impurity, t ≈ τ̄", \
          st using "y":"ux_2" with points pt 7 ps 1.0 lc rgb c1 title "gas, steady state", \
          st using "y":"ux_1" with points pt 9 ps 1.0 lc rgb c2 title "impurity, steady state"
+    # the enslaving of the impurity in the steady state (the theory: both uniform in the bulk)
+    set ylabel "steady state"
+    set key default
+    set key at graph 0.5, graph 0.5 center vertical box opaque font "DejaVu Sans,11"
+    set yrange [0.85:*]
+    plot st using "y":(column("T_1") / column("T_2")) with linespoints pt 9 ps 0.9 lc rgb c2 title "{/Symbol c} = T_1/T_2", \
+         st using "y":(column("n_1") / column("n_2")) with linespoints pt 5 ps 0.8 lc rgb c05 title "n_1/n_2 (each over its mean)"
+    set yrange [*:*]
     unset multiplot
+    unset obj 2; unset label 3
     set autoscale x
     set offsets 0, 0, 0, 0
 }
