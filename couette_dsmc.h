@@ -35,7 +35,9 @@
      * fields: in each of M layers of width dy = L/M and for each species, n_i, u_i
        and T~_i (10.1) from its particles (T~ with the unbiased 1/(N-1));
      * relaxation: every particle, with probability 1 - exp(-nu_i dt) (nu_i of its
-       layer, nu_i = (1+alpha_i2)/2 nu_i2, (5.1)), takes a velocity drawn from the
+       layer, nu_i = (1+alpha_i2)/2 nu_i2, (5.1), with the density of the *other*
+       particles of the layer: a gas particle does not count itself), takes a velocity
+       drawn from the
        reference Maxwellian f_i2 of (4.12): centred at u_i2 (4.16), temperature T_i2
        (4.18), the particle's own mass; u1 = u2 is not assumed. The centre is an
        estimate from the layer's N particles; its variance (T/(mN) per component) is
@@ -151,7 +153,8 @@ COUETTE_DSMC_DEF long couette_dsmc_step_count(const couette_dsmc *sim);
 COUETTE_DSMC_DEF long couette_dsmc_total_steps(const couette_dsmc *sim);
 COUETTE_DSMC_DEF double couette_dsmc_time(const couette_dsmc *sim);
 COUETTE_DSMC_DEF const couette_dsmc_config *couette_dsmc_get_config(const couette_dsmc *sim);
-/* Boltzmann mode: collisions so far, gas-gas and impurity-gas (0 in the kinetic mode). */
+/* Collisions so far: Boltzmann mode, gas-gas and impurity-gas collisions; kinetic
+   mode, relaxation events (the model's collisions) of gas and impurity particles. */
 COUETTE_DSMC_DEF void couette_dsmc_collisions(const couette_dsmc *sim, uint64_t *gas_gas, uint64_t *impurity_gas);
 
 /* Read access to the particles of species 2 (gas) or 1 (impurity): arrays of n
@@ -287,7 +290,7 @@ struct couette_dsmc {
     size_t off_idx[3];             /* int32 particle indices sorted by cell */
     size_t off_start[3];           /* int32 first index of each cell, [layers + 2] */
     size_t off_gmax;               /* double running max of g per cell: [2][layers + 1] */
-    uint64_t ncoll[3];             /* collisions: [2] gas-gas, [1] impurity-gas */
+    uint64_t ncoll[3];             /* collisions ([2] gas-gas, [1] impurity-gas) or relaxations */
     uint64_t ncand[3];             /* candidate pairs */
     couette_dsmc_fill_fn fill;
     void *fill_state;
@@ -503,8 +506,8 @@ COUETTE_DSMC_DEF size_t couette_dsmc_memory_size(const couette_dsmc_config *c)
 
 /* ---------------------------------------------------------------------------------
    Fields of one step from the moments of the particles (per layer):
-     n_i, u_i, T~_i (10.1); gas: nu2 = (n2/n2-bar) sqrt(2 T~2) (so nu2 = 1 at the mean
-     density and T_w), zeta22 = (1-alpha22)/2 nu2 (4.n), reference f22: (u2, T~2);
+     n_i, u_i, T~_i (10.1); gas: nu2 = (n2'/n2-bar) sqrt(2 T~2), n2' the density of
+     the layer's other gas particles (so nu2 = 1 at the mean density and T_w), zeta22 = (1-alpha22)/2 nu2 (4.n), reference f22: (u2, T~2);
      impurity: nu1 = (1+a12)/(1+a22) ((1+omega)/2)^{d-1} n2 sqrt(T~1/mu + T~2) from (5.1),
      zeta12 = nu1 (1-a12)/(1+mu)^2 [1 + mu T~2/T~1 + 3 mu |u1-u2|^2/(2d T~1)] (4.1),
      u12 = (mu u1 + u2)/(1+mu) (4.16),
@@ -566,7 +569,13 @@ static void couette_dsmc__fields(couette_dsmc *s)
         double n2, u2[3], T2, n1, u1[3], T1, nu, zeta, du2;
         couette_dsmc__moments(s, 2, I, &n2, u2, &T2);
         if (T2 < 0) T2 = COUETTE_DSMC__TW;
-        nu = n2 * COUETTE_DSMC_SQRT(2.0 * T2);
+        /* a gas particle relaxes at the rate set by the density of the *other* gas
+           particles of its layer (it does not collide with itself): counting itself
+           made the gas relax faster by N/(N-1), i.e. its viscosity 1/N low against the
+           impurity's (measured: eta1/eta - 1 = +2.0 % at 50 per layer for a
+           mechanically equivalent impurity; 1/N of that after this correction) */
+        nu = (n2 - (double)c->layers / (double)c->N2) * COUETTE_DSMC_SQRT(2.0 * T2);
+        if (nu < 0) nu = 0;
         zeta = zs * nu;
         g[I].f = COUETTE_DSMC_EXP(-0.5 * zeta * dt);
         g[I].gx = (1.0 - g[I].f) * u2[0]; g[I].gy = (1.0 - g[I].f) * u2[1]; g[I].gz = (1.0 - g[I].f) * u2[2];
@@ -695,7 +704,7 @@ static void couette_dsmc__pass_body(couette_dsmc *s, int sp, double *samp, const
     const double h = 0.5 * c->L, inv_dy = 1.0 / s->dy, dt = c->dt;
     const int M = c->layers;
     double hz = s->hz_sum[sp], E = s->hz_next[sp];
-    long k;
+    long k, nrelax = 0;
     COUETTE_DSMC_MEMSET(acc, 0, (size_t)(M + 1) * COUETTE_DSMC__ACC * sizeof(double));
     for (k = 0; k < n; ++k) {
         double y = Y[k], x = VX[k], v = VY[k], w = VZ[k], yn, *a;
@@ -708,6 +717,7 @@ static void couette_dsmc__pass_body(couette_dsmc *s, int sp, double *samp, const
             x = t[0]; v = t[1]; w = t[2];
             hz = 0.0;
             E = -COUETTE_DSMC_LOG(couette_dsmc__uniform(s));
+            ++nrelax;
         }
         x = L->f * x + L->gx;                                    /* drag, (MC2) */
         v = L->f * v + L->gy;
@@ -732,6 +742,7 @@ static void couette_dsmc__pass_body(couette_dsmc *s, int sp, double *samp, const
     }
     s->hz_sum[sp] = hz;
     s->hz_next[sp] = E;
+    s->ncoll[sp] += (uint64_t)nrelax;
     {   /* fold the y = +L/2 entry into the last layer */
         int j;
         for (j = 0; j < COUETTE_DSMC__ACC; ++j) {

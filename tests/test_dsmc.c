@@ -221,6 +221,37 @@ static void test_few_per_layer(void)
     free(mem);
 }
 
+/* A mechanically equivalent impurity (mu = omega = 1, alpha = 1) at equilibrium must
+   relax exactly as often as the gas. A particle's rate is set by the density of the
+   *other* gas particles in its layer; a gas particle that counted itself relaxed
+   faster by (N+1)/N: +10 % at 10 per layer (measured before the fix), and its
+   viscosity came out 1/N low against the impurity's. Both rates sit ~2.5 % below 1:
+   the layer T is ~1.2 % low at 10 per layer (the O(1/N) field bias) and sqrt of a
+   noisy T is biased low by another 0.9 % (gas) or 0.5 % (impurity, whose rate uses
+   T1 + T2), so the impurity's is expected ~0.4 % above the gas's. */
+static void test_relaxation_rate(void)
+{
+    couette_dsmc_config c;
+    couette_dsmc *s;
+    void *mem;
+    uint64_t ng, ni;
+    double rg, ri;
+    g_group = "equilibrium";
+    couette_dsmc_config_default(&c);
+    c.alpha22 = c.alpha12 = 1.0; c.U = 0.0; c.L = 2.0; c.layers = 100; c.mu = 1.0; c.omega = 1.0;
+    c.N2 = c.N1 = 1000;
+    c.t_transient = 1.0; c.t_average = g_quick ? 150.0 : 400.0; c.batches = 2;
+    s = make(&c, &mem);
+    if (!s) { CHECK(0, "init"); return; }
+    run_all(s);
+    couette_dsmc_collisions(s, &ng, &ni);
+    rg = (double)ng / (c.N2 * couette_dsmc_time(s));
+    ri = (double)ni / (c.N1 * couette_dsmc_time(s));
+    CHECK(fabs(ri / rg - 1) < 0.02 && fabs(rg - 1) < 0.04,
+          "10 per layer: relaxations per particle and tau-bar, gas %.4f, impurity %.4f (equal; ~1)", rg, ri);
+    free(mem);
+}
+
 /* Homogeneous cooling state: no walls (periodic), U = 0. The drag gives
    dT/dt = -zeta* nu2 T with nu2 = sqrt(2T) (n = n-bar), i.e. Haff's law
    T(t) = T0 / (1 + zeta0 t/2)^2, zeta0 = zeta* nu2(T0); relaxation conserves T on
@@ -641,6 +672,7 @@ int main(int argc, char **argv)
     test_walls();
     test_equilibrium();
     test_few_per_layer();
+    test_relaxation_rate();
     test_haff();
     test_determinism_and_checkpoints();
     test_user_rng();
