@@ -573,7 +573,8 @@ static void couette_dsmc__fields(couette_dsmc *s)
            particles of its layer (it does not collide with itself): counting itself
            made the gas relax faster by N/(N-1), i.e. its viscosity 1/N low against the
            impurity's (measured: eta1/eta - 1 = +2.0 % at 50 per layer for a
-           mechanically equivalent impurity; 1/N of that after this correction) */
+           mechanically equivalent impurity, +0.85 % after this correction: the rest
+           is the O(1/N) field bias described at the top) */
         nu = (n2 - (double)c->layers / (double)c->N2) * COUETTE_DSMC_SQRT(2.0 * T2);
         if (nu < 0) nu = 0;
         zeta = zs * nu;
