@@ -288,7 +288,7 @@ struct couette_dsmc {
     size_t off_rng;                /* uint64_t[NRNG] */
     /* Boltzmann mode only (0 otherwise) */
     size_t off_idx[3];             /* int32 particle indices sorted by cell */
-    size_t off_start[3];           /* int32 first index of each cell, [layers + 2] */
+    size_t off_start[3];           /* int32 first index of each cell, [layers + 1] */
     size_t off_gmax;               /* double running max of g per cell: [2][layers + 1] */
     uint64_t ncoll[3];             /* collisions ([2] gas-gas, [1] impurity-gas) or relaxations */
     uint64_t ncand[3];             /* candidate pairs */
@@ -663,8 +663,10 @@ static int couette_dsmc__layer(const couette_dsmc *s, double y)
    registers): the relaxation to f_i2 and the wall re-emission. */
 #if defined(__GNUC__) || defined(__clang__)
 #define COUETTE_DSMC__COLD __attribute__((noinline, cold))
+#define COUETTE_DSMC__HOT_INLINE __attribute__((always_inline)) inline
 #else
 #define COUETTE_DSMC__COLD
+#define COUETTE_DSMC__HOT_INLINE inline
 #endif
 
 static COUETTE_DSMC__COLD void couette_dsmc__relax(couette_dsmc *s, int sp, int I, double *x, double *v, double *w)
@@ -678,6 +680,17 @@ static COUETTE_DSMC__COLD void couette_dsmc__relax(couette_dsmc *s, int sp, int 
 static COUETTE_DSMC__COLD double couette_dsmc__wall_cold(couette_dsmc *s, int sp, double y0, double *x, double *v, double *w)
 {
     return couette_dsmc__wall(s, sp, y0, x, v, w);
+}
+
+/* one particle's contribution to the sampled moments of its layer:
+   count, v, v_i v_j, |v|^2 v_x, |v|^2 v_y (inlined: it sits in the particle loop) */
+static COUETTE_DSMC__HOT_INLINE void couette_dsmc__sample_add(double *q, double x, double v, double w)
+{
+    double v2 = x * x + v * v + w * w;
+    q[0] += 1.0; q[1] += x; q[2] += v; q[3] += w;
+    q[4] += x * x; q[5] += v * v; q[6] += w * w;
+    q[7] += x * v; q[8] += x * w; q[9] += v * w;
+    q[10] += v2 * x; q[11] += v2 * v;
 }
 
 /* ---------------------------------------------------------------------------------
@@ -733,13 +746,7 @@ static void couette_dsmc__pass_body(couette_dsmc *s, int sp, double *samp, const
         Y[k] = yn; VX[k] = x; VY[k] = v; VZ[k] = w;
         a = acc + COUETTE_DSMC__ACC * (int)((yn + h) * inv_dy);
         a[0] += 1.0; a[1] += x; a[2] += v; a[3] += w; a[4] += x * x + v * v + w * w;
-        if (sampling) {
-            double *q = samp + COUETTE_DSMC__NSAMP * (int)((yn + h) * inv_dy), v2 = x * x + v * v + w * w;
-            q[0] += 1.0; q[1] += x; q[2] += v; q[3] += w;
-            q[4] += x * x; q[5] += v * v; q[6] += w * w;
-            q[7] += x * v; q[8] += x * w; q[9] += v * w;
-            q[10] += v2 * x; q[11] += v2 * v;
-        }
+        if (sampling) couette_dsmc__sample_add(samp + COUETTE_DSMC__NSAMP * (int)((yn + h) * inv_dy), x, v, w);
     }
     s->hz_sum[sp] = hz;
     s->hz_next[sp] = E;
@@ -824,19 +831,17 @@ static void couette_dsmc__cells(couette_dsmc *s, int sp)
     const double *acc = COUETTE_DSMC__CPTR(s, s->off_acc[sp], double);
     int32_t *idx = COUETTE_DSMC__PTR(s, s->off_idx[sp], int32_t);
     int32_t *start = COUETTE_DSMC__PTR(s, s->off_start[sp], int32_t);
-    int32_t *cur = COUETTE_DSMC__PTR(s, s->off_start[sp], int32_t) + 0;
     double h = 0.5 * c->L, inv_dy = 1.0 / s->dy;
-    start[0] = 0;
-    for (I = 0; I < M; ++I) start[I + 1] = start[I] + (int32_t)acc[COUETTE_DSMC__ACC * I];
-    /* the start array doubles as the fill cursor: shift, fill, shift back */
-    for (I = M; I > 0; --I) cur[I] = start[I - 1];
-    cur[0] = 0;
+    /* start[J + 1] serves as cell J's fill cursor: it begins at the start of cell J
+       (the counts of the layers before J, from the pass's moments) and ends, after
+       the fill, at its end, which is the start of cell J + 1 */
+    start[0] = start[1] = 0;
+    for (I = 1; I < M; ++I) start[I + 1] = start[I] + (int32_t)acc[COUETTE_DSMC__ACC * (I - 1)];
     for (k = 0; k < n; ++k) {
         int J = (int)((Y[k] + h) * inv_dy);
         if (J >= M) J = M - 1;
-        idx[cur[J + 1]++] = (int32_t)k;
+        idx[start[J + 1]++] = (int32_t)k;
     }
-    /* now cur[I + 1] = end of cell I = start[I + 1] */
 }
 
 /* sigma . g and sigma for a hard-sphere collision with relative velocity g */
@@ -941,14 +946,8 @@ static void couette_dsmc__sample(couette_dsmc *s, int sp, double *samp)
     const double *VX = COUETTE_DSMC__CPTR(s, s->off_p[sp][1], double);
     const double *VY = COUETTE_DSMC__CPTR(s, s->off_p[sp][2], double);
     const double *VZ = COUETTE_DSMC__CPTR(s, s->off_p[sp][3], double);
-    for (k = 0; k < n; ++k) {
-        double x = VX[k], v = VY[k], w = VZ[k], v2 = x * x + v * v + w * w;
-        double *q = samp + COUETTE_DSMC__NSAMP * couette_dsmc__layer(s, Y[k]);
-        q[0] += 1.0; q[1] += x; q[2] += v; q[3] += w;
-        q[4] += x * x; q[5] += v * v; q[6] += w * w;
-        q[7] += x * v; q[8] += x * w; q[9] += v * w;
-        q[10] += v2 * x; q[11] += v2 * v;
-    }
+    for (k = 0; k < n; ++k)
+        couette_dsmc__sample_add(samp + COUETTE_DSMC__NSAMP * couette_dsmc__layer(s, Y[k]), VX[k], VY[k], VZ[k]);
 }
 
 COUETTE_DSMC_DEF int couette_dsmc_init(void *mem, size_t size, const couette_dsmc_config *c,
