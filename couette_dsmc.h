@@ -403,10 +403,10 @@ COUETTE_DSMC_DEF void couette_dsmc_config_default(couette_dsmc_config *c)
 
 static int couette_dsmc__fail(char *msg, size_t len, const char *text)
 {
-    if (msg && len) {
-        size_t n = strlen(text);
-        if (n >= len) n = len - 1;
-        COUETTE_DSMC_MEMCPY(msg, text, n);
+    if (msg && len) {      /* a plain copy: GCC 12 misreads memcpy here after constant
+                              propagation of msg = 0 in COUETTE_DSMC_STATIC builds (-Wnonnull) */
+        size_t n = 0;
+        for (; n + 1 < len && text[n]; ++n) msg[n] = text[n];
         msg[n] = '\0';
     }
     return COUETTE_DSMC_EINVAL;
