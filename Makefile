@@ -25,7 +25,7 @@ $(B)/couette-sim: examples/simulate.c $(HDR) $(DHDR) | $(B)
 
 # ---- tests: C99 and C11 with warnings as errors, ASan+UBSan, link tests ----
 TESTS := $(B)/test_c99 $(B)/test_c11 $(B)/test_sanitize $(B)/test_link $(B)/test_static \
-         $(B)/test_dsmc $(B)/test_dsmc_c11_quick $(B)/test_dsmc_sanitize_quick tests/test_cli.sh
+         $(B)/test_simd $(B)/test_dsmc $(B)/test_dsmc_c11_quick $(B)/test_dsmc_sanitize_quick tests/test_cli.sh
 
 $(B)/test_c99: tests/test_couette.c $(HDR) $(TESTHDR) | $(B)
 	$(CC) $(CFLAGS) -std=c99 $(WARN) -o $@ $< $(LDLIBS)
@@ -37,6 +37,10 @@ $(B)/test_link: tests/link_a.c tests/link_b.c $(HDR) | $(B)
 	$(CC) $(CFLAGS) -std=c99 $(WARN) -o $@ tests/link_a.c tests/link_b.c $(LDLIBS)
 $(B)/test_static: tests/static_a.c tests/static_b.c $(HDR) | $(B)
 	$(CC) $(CFLAGS) -std=c99 $(WARN) -o $@ tests/static_a.c tests/static_b.c $(LDLIBS)
+
+# the SSE2 particle loop against the scalar one (COUETTE_DSMC_NO_SIMD), bitwise
+$(B)/test_simd: tests/simd_a.c tests/simd_b.c tests/simd_run.h $(DHDR) | $(B)
+	$(CC) $(CFLAGS) -std=c99 $(WARN) -o $@ tests/simd_a.c tests/simd_b.c $(LDLIBS)
 
 # the DSMC physics runs take a minute; the C11 and sanitizer builds run them smaller
 $(B)/test_dsmc: tests/test_dsmc.c tests/check.h $(HDR) $(DHDR) | $(B)

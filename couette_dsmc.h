@@ -10,7 +10,9 @@
          #define COUETTE_DSMC_IMPLEMENTATION
          #include "couette_dsmc.h"
      (COUETTE_DSMC_STATIC for private copies). C99 + libm. No globals, no printing, no
-     allocation: the caller owns the memory.
+     allocation: the caller owns the memory. On x86-64 (SSE2) the particle loop takes
+     two particles at a time; COUETTE_DSMC_NO_SIMD selects the scalar loop, which gives
+     bitwise the same results.
 
          couette_dsmc_config c;
          couette_dsmc_config_default(&c);           the paper's Fig. 3 system
@@ -221,6 +223,15 @@ COUETTE_DSMC_DEF void couette_xoshiro256_fill(void *g, uint64_t *buf, size_t n);
 
 #include <math.h>
 #include <string.h>
+/* the particle loop takes two particles at a time in SSE2 where the compiler targets
+   it (all x86-64); COUETTE_DSMC_NO_SIMD selects the scalar loop, with bitwise the
+   same results */
+#if !defined(COUETTE_DSMC_NO_SIMD) && (defined(__SSE2__) || defined(_M_X64) || (defined(_M_IX86_FP) && _M_IX86_FP >= 2))
+#define COUETTE_DSMC__SSE2 1
+#include <emmintrin.h>
+#else
+#define COUETTE_DSMC__SSE2 0
+#endif
 
 #ifndef COUETTE_DSMC_EXP
 #define COUETTE_DSMC_EXP(x) exp(x)
@@ -705,53 +716,159 @@ static COUETTE_DSMC__HOT_INLINE void couette_dsmc__sample_add(double *q, double 
    random numbers are needed only at the ~nu dt N relaxations, not per particle.
    Layer arrays have M + 1 entries so that y = +L/2 needs no clamping.
    --------------------------------------------------------------------------------- */
-static void couette_dsmc__pass_body(couette_dsmc *s, int sp, double *samp, const int sampling)
+typedef struct {                     /* what the particle loop carries */
+    couette_dsmc *s;
+    const couette_dsmc__lay *F;
+    double *acc, *samp;
+    double *Y, *VX, *VY, *VZ;
+    double h, inv_dy, dt;
+    double hz, E;                    /* relaxation clock: hazard sum, threshold */
+    long nrelax;
+    int sp;
+} couette_dsmc__pass_ctx;
+
+/* particle k: relaxation, drag, flight, walls (the reference, scalar path) */
+static COUETTE_DSMC__HOT_INLINE void couette_dsmc__move_one(couette_dsmc__pass_ctx *P, long k)
+{
+    double y = P->Y[k], x = P->VX[k], v = P->VY[k], w = P->VZ[k], yn;
+    const double h = P->h;
+    const couette_dsmc__lay *L = P->F + (int)((y + h) * P->inv_dy);   /* y in [-h, h] */
+    P->hz += L->lam;
+    if (P->hz >= P->E) {                                     /* relaxation to f_i2 */
+        double t[3];                                         /* (x, v, w never have */
+        t[0] = x; t[1] = v; t[2] = w;                        /* their address taken) */
+        couette_dsmc__relax(P->s, P->sp, (int)(L - P->F), t, t + 1, t + 2);
+        x = t[0]; v = t[1]; w = t[2];
+        P->hz = 0.0;
+        P->E = -COUETTE_DSMC_LOG(couette_dsmc__uniform(P->s));
+        ++P->nrelax;
+    }
+    x = L->f * x + L->gx;                                    /* drag, (MC2) */
+    v = L->f * v + L->gy;
+    w = L->f * w + L->gz;
+    yn = y + v * P->dt;
+    if (COUETTE_DSMC_FABS(yn) > h) {
+        double t[3];
+        t[0] = x; t[1] = v; t[2] = w;
+        yn = couette_dsmc__wall_cold(P->s, P->sp, y, t, t + 1, t + 2);
+        x = t[0]; v = t[1]; w = t[2];
+    }
+    P->Y[k] = yn; P->VX[k] = x; P->VY[k] = v; P->VZ[k] = w;
+}
+
+#if COUETTE_DSMC__SSE2
+/* Particles k and k+1 at once in SSE2 lanes, when neither relaxes nor meets a wall
+   (otherwise it returns 0 having changed nothing, and the caller takes the scalar
+   path for both). The operations are those of couette_dsmc__move_one, in the same
+   order, lane by lane: the result is bitwise the scalar path's (a test checks it). */
+static COUETTE_DSMC__HOT_INLINE int couette_dsmc__move_two(couette_dsmc__pass_ctx *P, long k)
+{
+    const __m128d H = _mm_set1_pd(P->h);
+    const __m128d y = _mm_loadu_pd(P->Y + k);
+    const __m128i I = _mm_cvttpd_epi32(_mm_mul_pd(_mm_add_pd(y, H), _mm_set1_pd(P->inv_dy)));
+    const couette_dsmc__lay *L0 = P->F + (uint32_t)_mm_cvtsi128_si32(I);
+    const couette_dsmc__lay *L1 = P->F + (uint32_t)_mm_cvtsi128_si32(_mm_shuffle_epi32(I, 1));
+    double hz = P->hz + L0->lam;
+    __m128d f, x, v, w, yn;
+    if (hz >= P->E) return 0;
+    hz += L1->lam;
+    if (hz >= P->E) return 0;
+    f = _mm_set_pd(L1->f, L0->f);
+    v = _mm_add_pd(_mm_mul_pd(f, _mm_loadu_pd(P->VY + k)), _mm_set_pd(L1->gy, L0->gy));
+    yn = _mm_add_pd(y, _mm_mul_pd(v, _mm_set1_pd(P->dt)));
+    if (_mm_movemask_pd(_mm_cmpgt_pd(_mm_andnot_pd(_mm_set1_pd(-0.0), yn), H))) return 0;
+    x = _mm_add_pd(_mm_mul_pd(f, _mm_loadu_pd(P->VX + k)), _mm_set_pd(L1->gx, L0->gx));
+    w = _mm_add_pd(_mm_mul_pd(f, _mm_loadu_pd(P->VZ + k)), _mm_set_pd(L1->gz, L0->gz));
+    P->hz = hz;
+    _mm_storeu_pd(P->Y + k, yn); _mm_storeu_pd(P->VX + k, x);
+    _mm_storeu_pd(P->VY + k, v); _mm_storeu_pd(P->VZ + k, w);
+    return 1;
+}
+#endif
+
+/* the moments of particles k0..k1-1 (after their move) into their layers, in
+   particle order */
+static COUETTE_DSMC__HOT_INLINE void couette_dsmc__tally(couette_dsmc__pass_ctx *P, long k0, long k1, const int sampling)
+{
+    const double h = P->h, inv_dy = P->inv_dy;
+    long k = k0;
+#if COUETTE_DSMC__SSE2
+    const __m128d H = _mm_set1_pd(h), INV = _mm_set1_pd(inv_dy), one = _mm_set1_pd(1.0);
+    for (; k + 1 < k1; k += 2) {      /* lanes as in couette_dsmc__move_two */
+        const __m128d x = _mm_loadu_pd(P->VX + k), v = _mm_loadu_pd(P->VY + k), w = _mm_loadu_pd(P->VZ + k);
+        const __m128d q = _mm_add_pd(_mm_add_pd(_mm_mul_pd(x, x), _mm_mul_pd(v, v)), _mm_mul_pd(w, w));
+        const __m128i J = _mm_cvttpd_epi32(_mm_mul_pd(_mm_add_pd(_mm_loadu_pd(P->Y + k), H), INV));
+        const uint32_t J0 = (uint32_t)_mm_cvtsi128_si32(J), J1 = (uint32_t)_mm_cvtsi128_si32(_mm_shuffle_epi32(J, 1));
+        double *a = P->acc + COUETTE_DSMC__ACC * J0;
+        _mm_storeu_pd(a, _mm_add_pd(_mm_loadu_pd(a), _mm_unpacklo_pd(one, x)));
+        _mm_storeu_pd(a + 2, _mm_add_pd(_mm_loadu_pd(a + 2), _mm_unpacklo_pd(v, w)));
+        _mm_store_sd(a + 4, _mm_add_sd(_mm_load_sd(a + 4), q));
+        a = P->acc + COUETTE_DSMC__ACC * J1;            /* after J0's: J1 may be J0 */
+        _mm_storeu_pd(a, _mm_add_pd(_mm_loadu_pd(a), _mm_unpackhi_pd(one, x)));
+        _mm_storeu_pd(a + 2, _mm_add_pd(_mm_loadu_pd(a + 2), _mm_unpackhi_pd(v, w)));
+        _mm_store_sd(a + 4, _mm_add_sd(_mm_load_sd(a + 4), _mm_unpackhi_pd(q, q)));
+        if (sampling) {
+            couette_dsmc__sample_add(P->samp + COUETTE_DSMC__NSAMP * J0, P->VX[k], P->VY[k], P->VZ[k]);
+            couette_dsmc__sample_add(P->samp + COUETTE_DSMC__NSAMP * J1, P->VX[k + 1], P->VY[k + 1], P->VZ[k + 1]);
+        }
+    }
+#endif
+    for (; k < k1; ++k) {
+        const double x = P->VX[k], v = P->VY[k], w = P->VZ[k];
+        const int J = (int)((P->Y[k] + h) * inv_dy);
+        double *a = P->acc + COUETTE_DSMC__ACC * J;
+        a[0] += 1.0; a[1] += x; a[2] += v; a[3] += w; a[4] += x * x + v * v + w * w;
+        if (sampling) couette_dsmc__sample_add(P->samp + COUETTE_DSMC__NSAMP * J, x, v, w);
+    }
+}
+
+/* The particles go in blocks of BLOCK: block b is moved, then the moments of block
+   b - 1 (still in L1) are added up. Apart, each loop's dependency chains are short
+   (the scatter-add waits on the new position, which waits on the layer's fields:
+   together they filled the out-of-order window; measured 6.3 -> 4.2 ns a particle
+   with the SSE2 pairs), and the lag of one block keeps the tally's loads off stores
+   still in flight (at 4e6 particles, tallying the block just moved cost 50 %).
+   The moments of a layer are still summed in particle order: bitwise as before. */
+#define COUETTE_DSMC__BLOCK 256
+
+static COUETTE_DSMC__HOT_INLINE void couette_dsmc__pass_body(couette_dsmc *s, int sp, double *samp, const int sampling)
 {
     const couette_dsmc_config *c = &s->cfg;
     const long n = sp == 1 ? c->N1 : c->N2;
-    double *const Y = COUETTE_DSMC__PTR(s, s->off_p[sp][0], double);
-    double *const VX = COUETTE_DSMC__PTR(s, s->off_p[sp][1], double);
-    double *const VY = COUETTE_DSMC__PTR(s, s->off_p[sp][2], double);
-    double *const VZ = COUETTE_DSMC__PTR(s, s->off_p[sp][3], double);
-    const couette_dsmc__lay *const F = COUETTE_DSMC__PTR(s, s->off_lay[sp], couette_dsmc__lay);
-    double *const acc = COUETTE_DSMC__PTR(s, s->off_acc[sp], double);
-    const double h = 0.5 * c->L, inv_dy = 1.0 / s->dy, dt = c->dt;
     const int M = c->layers;
-    double hz = s->hz_sum[sp], E = s->hz_next[sp];
-    long k, nrelax = 0;
-    COUETTE_DSMC_MEMSET(acc, 0, (size_t)(M + 1) * COUETTE_DSMC__ACC * sizeof(double));
-    for (k = 0; k < n; ++k) {
-        double y = Y[k], x = VX[k], v = VY[k], w = VZ[k], yn, *a;
-        const couette_dsmc__lay *L = F + (int)((y + h) * inv_dy);   /* y in [-h, h] */
-        hz += L->lam;
-        if (hz >= E) {                                           /* relaxation to f_i2 */
-            double t[3];                                         /* (x, v, w never have */
-            t[0] = x; t[1] = v; t[2] = w;                        /* their address taken) */
-            couette_dsmc__relax(s, sp, (int)(L - F), t, t + 1, t + 2);
-            x = t[0]; v = t[1]; w = t[2];
-            hz = 0.0;
-            E = -COUETTE_DSMC_LOG(couette_dsmc__uniform(s));
-            ++nrelax;
-        }
-        x = L->f * x + L->gx;                                    /* drag, (MC2) */
-        v = L->f * v + L->gy;
-        w = L->f * w + L->gz;
-        yn = y + v * dt;
-        if (COUETTE_DSMC_FABS(yn) > h) {
-            double t[3];
-            t[0] = x; t[1] = v; t[2] = w;
-            yn = couette_dsmc__wall_cold(s, sp, y, t, t + 1, t + 2);
-            x = t[0]; v = t[1]; w = t[2];
-        }
-        Y[k] = yn; VX[k] = x; VY[k] = v; VZ[k] = w;
-        a = acc + COUETTE_DSMC__ACC * (int)((yn + h) * inv_dy);
-        a[0] += 1.0; a[1] += x; a[2] += v; a[3] += w; a[4] += x * x + v * v + w * w;
-        if (sampling) couette_dsmc__sample_add(samp + COUETTE_DSMC__NSAMP * (int)((yn + h) * inv_dy), x, v, w);
+    couette_dsmc__pass_ctx P;
+    long b;
+    P.s = s; P.sp = sp;
+    P.F = COUETTE_DSMC__PTR(s, s->off_lay[sp], couette_dsmc__lay);
+    P.acc = COUETTE_DSMC__PTR(s, s->off_acc[sp], double);
+    P.samp = samp;
+    P.Y = COUETTE_DSMC__PTR(s, s->off_p[sp][0], double);
+    P.VX = COUETTE_DSMC__PTR(s, s->off_p[sp][1], double);
+    P.VY = COUETTE_DSMC__PTR(s, s->off_p[sp][2], double);
+    P.VZ = COUETTE_DSMC__PTR(s, s->off_p[sp][3], double);
+    P.h = 0.5 * c->L; P.inv_dy = 1.0 / s->dy; P.dt = c->dt;
+    P.hz = s->hz_sum[sp]; P.E = s->hz_next[sp];
+    P.nrelax = 0;
+    COUETTE_DSMC_MEMSET(P.acc, 0, (size_t)(M + 1) * COUETTE_DSMC__ACC * sizeof(double));
+    for (b = 0; b < n; b += COUETTE_DSMC__BLOCK) {
+        const long e = n - b < COUETTE_DSMC__BLOCK ? n : b + COUETTE_DSMC__BLOCK;
+        long k = b;
+#if COUETTE_DSMC__SSE2
+        for (; k + 1 < e; k += 2)
+            if (!couette_dsmc__move_two(&P, k)) {
+                couette_dsmc__move_one(&P, k);
+                couette_dsmc__move_one(&P, k + 1);
+            }
+#endif
+        for (; k < e; ++k) couette_dsmc__move_one(&P, k);
+        if (b > 0) couette_dsmc__tally(&P, b - COUETTE_DSMC__BLOCK, b, sampling);
     }
-    s->hz_sum[sp] = hz;
-    s->hz_next[sp] = E;
-    s->ncoll[sp] += (uint64_t)nrelax;
+    if (n > 0) couette_dsmc__tally(&P, (n - 1) / COUETTE_DSMC__BLOCK * COUETTE_DSMC__BLOCK, n, sampling);
+    s->hz_sum[sp] = P.hz;
+    s->hz_next[sp] = P.E;
+    s->ncoll[sp] += (uint64_t)P.nrelax;
     {   /* fold the y = +L/2 entry into the last layer */
+        double *acc = P.acc;
         int j;
         for (j = 0; j < COUETTE_DSMC__ACC; ++j) {
             acc[COUETTE_DSMC__ACC * (M - 1) + j] += acc[COUETTE_DSMC__ACC * M + j];
