@@ -725,6 +725,9 @@ typedef struct {                     /* what the particle loop carries */
     double hz, E;                    /* relaxation clock: hazard sum, threshold */
     long nrelax;
     int sp;
+#if COUETTE_DSMC__SSE2
+    __m128d H2, INV2, DT2, SIGN2;    /* h, 1/dy, dt, -0.0 in both lanes */
+#endif
 } couette_dsmc__pass_ctx;
 
 /* particle k: relaxation, drag, flight, walls (the reference, scalar path) */
@@ -763,9 +766,9 @@ static COUETTE_DSMC__HOT_INLINE void couette_dsmc__move_one(couette_dsmc__pass_c
    order, lane by lane: the result is bitwise the scalar path's (a test checks it). */
 static COUETTE_DSMC__HOT_INLINE int couette_dsmc__move_two(couette_dsmc__pass_ctx *P, long k)
 {
-    const __m128d H = _mm_set1_pd(P->h);
+    const __m128d H = P->H2;
     const __m128d y = _mm_loadu_pd(P->Y + k);
-    const __m128i I = _mm_cvttpd_epi32(_mm_mul_pd(_mm_add_pd(y, H), _mm_set1_pd(P->inv_dy)));
+    const __m128i I = _mm_cvttpd_epi32(_mm_mul_pd(_mm_add_pd(y, H), P->INV2));
     const couette_dsmc__lay *L0 = P->F + (uint32_t)_mm_cvtsi128_si32(I);
     const couette_dsmc__lay *L1 = P->F + (uint32_t)_mm_cvtsi128_si32(_mm_shuffle_epi32(I, 1));
     double hz = P->hz + L0->lam;
@@ -775,8 +778,8 @@ static COUETTE_DSMC__HOT_INLINE int couette_dsmc__move_two(couette_dsmc__pass_ct
     if (hz >= P->E) return 0;
     f = _mm_set_pd(L1->f, L0->f);
     v = _mm_add_pd(_mm_mul_pd(f, _mm_loadu_pd(P->VY + k)), _mm_set_pd(L1->gy, L0->gy));
-    yn = _mm_add_pd(y, _mm_mul_pd(v, _mm_set1_pd(P->dt)));
-    if (_mm_movemask_pd(_mm_cmpgt_pd(_mm_andnot_pd(_mm_set1_pd(-0.0), yn), H))) return 0;
+    yn = _mm_add_pd(y, _mm_mul_pd(v, P->DT2));
+    if (_mm_movemask_pd(_mm_cmpgt_pd(_mm_andnot_pd(P->SIGN2, yn), H))) return 0;
     x = _mm_add_pd(_mm_mul_pd(f, _mm_loadu_pd(P->VX + k)), _mm_set_pd(L1->gx, L0->gx));
     w = _mm_add_pd(_mm_mul_pd(f, _mm_loadu_pd(P->VZ + k)), _mm_set_pd(L1->gz, L0->gz));
     P->hz = hz;
@@ -849,6 +852,9 @@ static COUETTE_DSMC__HOT_INLINE void couette_dsmc__pass_body(couette_dsmc *s, in
     P.h = 0.5 * c->L; P.inv_dy = 1.0 / s->dy; P.dt = c->dt;
     P.hz = s->hz_sum[sp]; P.E = s->hz_next[sp];
     P.nrelax = 0;
+#if COUETTE_DSMC__SSE2
+    P.H2 = _mm_set1_pd(P.h); P.INV2 = _mm_set1_pd(P.inv_dy); P.DT2 = _mm_set1_pd(P.dt); P.SIGN2 = _mm_set1_pd(-0.0);
+#endif
     COUETTE_DSMC_MEMSET(P.acc, 0, (size_t)(M + 1) * COUETTE_DSMC__ACC * sizeof(double));
     for (b = 0; b < n; b += COUETTE_DSMC__BLOCK) {
         const long e = n - b < COUETTE_DSMC__BLOCK ? n : b + COUETTE_DSMC__BLOCK;
