@@ -1354,11 +1354,25 @@ static int couette_dsmc__bulk_layer(const couette_dsmc *s, int b, int I, int wit
 /* All bulk quantities from batch b (-1: pooled), in four scans over the layers
    (no per-layer storage): s(0); the scale of s in the bulk; the degree-4 fits of
    u_2x(s), T_2(s); the coefficients. ok[k] = 0 where undefined (e.g. eta at a = 0). */
+/* The impurity's quantities need samples of it in every bulk layer (a gas-only run,
+   N1 = 0, or a few impurity particles, give the gas's quantities alone). */
+static int couette_dsmc__impurity_everywhere(const couette_dsmc *s, int b, double hb)
+{
+    couette_dsmc__raw r;
+    int I;
+    if (s->cfg.N1 == 0) return 0;
+    for (I = 0; I < s->cfg.layers; ++I)
+        if (COUETTE_DSMC_FABS(-0.5 * s->cfg.L + (I + 0.5) * s->dy) <= hb && !couette_dsmc__raw_cells(s, 1, b, I, I + 1, &r))
+            return 0;
+    return 1;
+}
+
 static int couette_dsmc__bulk_values(const couette_dsmc *s, int b, double frac, double *v, int *ok, int *nbulk)
 {
     const couette_dsmc_config *c = &s->cfg;
-    int M = c->layers, I, pass, nb = 0, d = c->d, k, with1 = c->N1 > 0;
-    double hb = 0.5 * frac * c->L, s0 = 0, smax = 0, uc[5], Tc[5];
+    const double hb = 0.5 * frac * c->L;
+    int M = c->layers, I, pass, nb = 0, d = c->d, k, with1 = couette_dsmc__impurity_everywhere(s, b, hb);
+    double s0 = 0, smax = 0, uc[5], Tc[5];
     double Nu[5][6], Nt[5][6];
     double sum[32];
     double amin = 1e300, amax = -1e300, gmin = 1e300, gmax = -1e300, pmin = 1e300, pmax = -1e300;

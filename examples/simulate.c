@@ -179,8 +179,8 @@ static int write_profiles(const char *path, const couette_dsmc *sim, int group)
         if (g[i].y - 0.5 * dy < 0 && g[i].y + 0.5 * dy >= 0) s_mid = s + nu2 * (0.5 * dy - g[i].y);
         s += nu2 * dy;
     }
-    fprintf(f, "y\ts\tn_2\tux_2\tuy_2\tT_2\tPxx_2\tPyy_2\tPzz_2\tPxy_2\tqx_2\tqy_2\tp_2\t"
-               "n_1\tux_1\tuy_1\tT_1\tPxx_1\tPyy_1\tPzz_1\tPxy_1\tqx_1\tqy_1\tp_1\n");
+    fprintf(f, "y\ts\tn_2\tux_2\tuy_2\tT_2\tPxx_2\tPyy_2\tPzz_2\tPxy_2\tqx_2\tqy_2\tp_2%s\n",
+            c->N1 ? "\tn_1\tux_1\tuy_1\tT_1\tPxx_1\tPyy_1\tPzz_1\tPxy_1\tqx_1\tqy_1\tp_1" : "");  /* gas only: no _1 */
     s = 0;
     for (i = 0; i < nc; ++i) {
         double dy = c->L / nc, nu2 = g[i].n * sqrt(g[i].T > 0 ? g[i].T : 0);
@@ -230,10 +230,10 @@ static int write_snapshot(const char *path, const couette_dsmc *sim, int group)
     f = fopen(path, "w");
     if (!f) { fprintf(stderr, "couette-sim: cannot write '%s': %s\n", path, strerror(errno)); free(m); return 0; }
     fprintf(f, "# t = %.6g\n", couette_dsmc_time(sim));
-    fprintf(f, "y\tn_2\tux_2\tuy_2\tT_2\tp_2\tn_1\tux_1\tuy_1\tT_1\tp_1\n");
+    fprintf(f, "y\tn_2\tux_2\tuy_2\tT_2\tp_2%s\n", c->N1 ? "\tn_1\tux_1\tuy_1\tT_1\tp_1" : "");
     for (i = 0; i < nc; ++i) {
         fprintf(f, "%.6g", -0.5 * c->L + (i + 0.5) * c->L / nc);
-        for (sp = 2; sp >= 1; --sp) {
+        for (sp = 2; sp >= (c->N1 ? 1 : 2); --sp) {
             const double *q = m + ((size_t)i * 2 + (sp - 1)) * 6;
             long N = sp == 1 ? c->N1 : c->N2;
             double n = q[0] * nc / (double)N, u[3], T = 0;
@@ -375,7 +375,6 @@ int main(int argc, char **argv)
             fprintf(stderr, "couette-sim: %s\n", msg);
             return 2;
         }
-        if (c.N1 < 1) { fprintf(stderr, "couette-sim: N1 must be >= 1\n"); return 2; }
         if (c.batches < 2) { fprintf(stderr, "couette-sim: --batches must be >= 2 for error bars\n"); return 2; }
         if (!(c.t_average > 0)) { fprintf(stderr, "couette-sim: --t-average must be > 0\n"); return 2; }
         need = couette_dsmc_memory_size(&c);

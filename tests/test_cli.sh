@@ -12,7 +12,7 @@ bad() { fail=$((fail + 1)); echo "FAIL [cli] $*"; }
 check() { if eval "$1"; then ok; else bad "$2"; fi; }
 
 # usage errors: exit status 2 and a message on stderr, nothing on stdout
-for args in "--bogus 1" "--N2 0" "--N1 0" "--L -1" "--L 0" "--L nan" "--dt 1" "--mu abc" \
+for args in "--bogus 1" "--N2 0" "--N1 -1" "--L -1" "--L 0" "--L nan" "--dt 1" "--mu abc" \
             "--alpha22 1.5" "--t-average 0" "--batches 1" "--U inf" "--N2" "--model bgk" \
             "--model boltzmann --d 2" "--snapshot 5" "--snapshot :x" "--snapshot abc:x" "--snapshot -1:x"; do
     $SIM $args >"$T/out" 2>"$T/err"; rc=$?
@@ -20,6 +20,13 @@ for args in "--bogus 1" "--N2 0" "--N1 0" "--L -1" "--L 0" "--L nan" "--dt 1" "-
 done
 $SIM --help >"$T/out" 2>&1; rc=$?
 check "[ $rc -eq 0 ] && grep -q -- '--checkpoint-every' '$T/out' && grep -q -- '--resume' '$T/out'" "--help"
+
+# a gas-only run (--N1 0): the gas's rows measured, the impurity's "-"
+$SIM --N2 20000 --N1 0 --t-transient 2 --t-average 4 --batches 2 --quiet --profiles "$T/gas.tsv" >"$T/g.tsv" 2>"$T/g.err"; rc=$?
+check "[ $rc -eq 0 ]" "gas-only run failed ($rc): $(cat "$T/g.err")"
+check "awk -F'\t' '\$1 == \"gamma\" && \$2 != \"-\" { g = 1 } \$1 == \"eta\" && \$2 != \"-\" { e = 1 }
+       \$1 == \"chi\" && \$2 == \"-\" { c = 1 } END { exit !(g && e && c) }' '$T/g.tsv'" "gas-only summary: $(tr '\n' ' ' < "$T/g.tsv")"
+check "awk -F'\t' 'NR == 1 { n = NF } NF != n { bad = 1 } END { exit !(n == 13 && !bad) }' '$T/gas.tsv'" "gas-only profiles: 13 columns in every line"
 
 RUN="--N2 20000 --N1 20000 --t-transient 4 --t-average 12 --batches 4 --seed 11 --quiet"
 # the uninterrupted run

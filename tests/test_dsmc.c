@@ -252,6 +252,35 @@ static void test_relaxation_rate(void)
     free(mem);
 }
 
+/* The gas's quantities do not need the impurity: with none (N1 = 0) or too few to
+   sample every bulk layer (N1 = 3), the measurement gives a, gamma and eta and marks
+   the impurity's quantities undefined (it used to refuse the whole measurement). */
+static void test_gas_only_measurement(void)
+{
+    long n1s[2] = {0, 3};
+    int i;
+    g_group = "measurement";
+    for (i = 0; i < 2; ++i) {
+        couette_dsmc_config c;
+        couette_dsmc *s;
+        void *mem;
+        couette_dsmc_bulk b;
+        int st;
+        couette_dsmc_config_default(&c);
+        c.N2 = 20000; c.N1 = n1s[i];
+        c.t_transient = 2.0; c.t_average = 4.0; c.batches = 2;
+        s = make(&c, &mem);
+        if (!s) { CHECK(0, "init"); return; }
+        run_all(s);
+        st = couette_dsmc_measure(s, 0.5, &b);
+        CHECK(st == COUETTE_DSMC_OK && b.a.ok && b.gamma.ok && b.eta.ok && b.a.value > 0,
+              "N1 = %ld: gas measured (status %d, a %.3f ok %d, eta ok %d)", n1s[i], st, b.a.value, b.a.ok, b.eta.ok);
+        CHECK(st == COUETTE_DSMC_OK && !b.chi.ok && !b.eta1.ok && !b.n1_n2.ok && !b.p1_spread.ok,
+              "N1 = %ld: impurity quantities undefined", n1s[i]);
+        free(mem);
+    }
+}
+
 /* Homogeneous cooling state: no walls (periodic), U = 0. The drag gives
    dT/dt = -zeta* nu2 T with nu2 = sqrt(2T) (n = n-bar), i.e. Haff's law
    T(t) = T0 / (1 + zeta0 t/2)^2, zeta0 = zeta* nu2(T0); relaxation conserves T on
@@ -673,6 +702,7 @@ int main(int argc, char **argv)
     test_equilibrium();
     test_few_per_layer();
     test_relaxation_rate();
+    test_gas_only_measurement();
     test_haff();
     test_determinism_and_checkpoints();
     test_user_rng();
