@@ -80,41 +80,46 @@ static void bench_dsmc(double *acc)
 }
 
 /* The Boltzmann-mode stepper (free flight, walls, cell sort, NTC collisions) at the
-   paper's Fig. 11 system, gas and impurity in equal numbers. */
+   paper's Fig. 11 system, gas and impurity in equal numbers: at dt = 0.003 (the
+   issue's figure), and at dt = 0.045, where a particle collides 0.07 times a step,
+   the load of SPARTA's published "collide" benchmark (bench/in.collide) that the
+   README compares with. */
 static void bench_boltzmann(double *acc)
 {
     long sizes[2] = {400000, 4000000};
-    int i;
+    double dts[2] = {0.003, 0.045};
+    int i, j;
     printf("\ncouette_dsmc.h Boltzmann mode (inelastic hard spheres), the Fig. 11 system "
-           "(alpha = 0.9, mu = 2, L = 7.14, U = 10,\n  357 layers = collision cells, dt = 0.003)\n");
-    for (i = 0; i < 2; ++i) {
-        couette_dsmc_config c;
-        couette_dsmc *sim;
-        void *mem;
-        size_t bytes;
-        long N = sizes[i], steps = (long)(2e8 / N);
-        uint64_t g0, i0, g1, i1;
-        double t;
-        couette_dsmc_config_default(&c);
-        c.model = COUETTE_DSMC_BOLTZMANN;
-        c.L = 7.14; c.layers = 357;
-        c.N2 = N / 2; c.N1 = N - N / 2;
-        c.t_transient = 1e6; c.t_average = 1; c.batches = 2;
-        bytes = couette_dsmc_memory_size(&c);
-        mem = malloc(bytes);
-        if (!mem || couette_dsmc_init(mem, bytes, &c, 0, 0, &sim) != COUETTE_DSMC_OK) { free(mem); return; }
-        couette_dsmc_advance(sim, 2000);                      /* into the sheared state */
-        couette_dsmc_collisions(sim, &g0, &i0);
-        BEST_OF(3, 1, { couette_dsmc_advance(sim, steps); }, t);
-        couette_dsmc_collisions(sim, &g1, &i1);
-        t /= (double)steps * N;
-        *acc += couette_dsmc_time(sim);
-        printf("  N = %.0e: %6.2f ns/particle-step = %.2e particle-steps/s;  collisions per particle and tau-bar:"
-               " gas %.2f, impurity %.2f;  %.1f bytes/particle\n", (double)N, 1e9 * t, 1 / t,
-               2.0 * (double)(g1 - g0) / ((double)c.N2 * 3 * steps * c.dt),
-               (double)(i1 - i0) / ((double)c.N1 * 3 * steps * c.dt), (double)bytes / N);
-        free(mem);
-    }
+           "(alpha = 0.9, mu = 2, L = 7.14, U = 10,\n  357 layers = collision cells)\n");
+    for (j = 0; j < 2; ++j)
+        for (i = 0; i < 2; ++i) {
+            couette_dsmc_config c;
+            couette_dsmc *sim;
+            void *mem;
+            size_t bytes;
+            long N = sizes[i], steps = (long)(2e8 / N);
+            uint64_t g0, i0, g1, i1;
+            double t;
+            couette_dsmc_config_default(&c);
+            c.model = COUETTE_DSMC_BOLTZMANN;
+            c.L = 7.14; c.layers = 357; c.dt = dts[j];
+            c.N2 = N / 2; c.N1 = N - N / 2;
+            c.t_transient = 1e6; c.t_average = 1; c.batches = 2;
+            bytes = couette_dsmc_memory_size(&c);
+            mem = malloc(bytes);
+            if (!mem || couette_dsmc_init(mem, bytes, &c, 0, 0, &sim) != COUETTE_DSMC_OK) { free(mem); return; }
+            couette_dsmc_advance(sim, (long)(6.0 / c.dt));        /* into the sheared state */
+            couette_dsmc_collisions(sim, &g0, &i0);
+            BEST_OF(3, 1, { couette_dsmc_advance(sim, steps); }, t);
+            couette_dsmc_collisions(sim, &g1, &i1);
+            t /= (double)steps * N;
+            *acc += couette_dsmc_time(sim);
+            printf("  dt = %.3f, N = %.0e: %6.2f ns/particle-step = %.2e particle-steps/s;  collisions per particle"
+                   " and step: gas %.4f, impurity %.4f;  %.1f bytes/particle\n", c.dt, (double)N, 1e9 * t, 1 / t,
+                   2.0 * (double)(g1 - g0) / ((double)c.N2 * 3 * steps),
+                   (double)(i1 - i0) / ((double)c.N1 * 3 * steps), (double)bytes / N);
+            free(mem);
+        }
 }
 
 int main(void)
