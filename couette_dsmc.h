@@ -796,11 +796,11 @@ static COUETTE_DSMC__HOT_INLINE void couette_dsmc__tally(couette_dsmc__pass_ctx 
     const double h = P->h, inv_dy = P->inv_dy;
     long k = k0;
 #if COUETTE_DSMC__SSE2
-    const __m128d H = _mm_set1_pd(h), INV = _mm_set1_pd(inv_dy), one = _mm_set1_pd(1.0);
+    const __m128d one = _mm_set1_pd(1.0);
     for (; k + 1 < k1; k += 2) {      /* lanes as in couette_dsmc__move_two */
         const __m128d x = _mm_loadu_pd(P->VX + k), v = _mm_loadu_pd(P->VY + k), w = _mm_loadu_pd(P->VZ + k);
         const __m128d q = _mm_add_pd(_mm_add_pd(_mm_mul_pd(x, x), _mm_mul_pd(v, v)), _mm_mul_pd(w, w));
-        const __m128i J = _mm_cvttpd_epi32(_mm_mul_pd(_mm_add_pd(_mm_loadu_pd(P->Y + k), H), INV));
+        const __m128i J = _mm_cvttpd_epi32(_mm_mul_pd(_mm_add_pd(_mm_loadu_pd(P->Y + k), P->H2), P->INV2));
         const uint32_t J0 = (uint32_t)_mm_cvtsi128_si32(J), J1 = (uint32_t)_mm_cvtsi128_si32(_mm_shuffle_epi32(J, 1));
         double *a = P->acc + COUETTE_DSMC__ACC * J0;
         _mm_storeu_pd(a, _mm_add_pd(_mm_loadu_pd(a), _mm_unpacklo_pd(one, x)));

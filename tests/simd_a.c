@@ -31,7 +31,7 @@ int main(void)
 {
     couette_dsmc_config c;
     printf("   particle loop: %s\n", COUETTE_DSMC__SSE2 ? "SSE2 pairs vs scalar" :
-           "scalar in both (no SSE2 on this target: the comparison is trivial here)");
+           "scalar in both (this build has no SSE2 path: the comparison is trivial)");
     couette_dsmc_config_default(&c);
     c.N2 = 3001; c.N1 = 2999; c.t_transient = 1.5; c.t_average = 1.5; c.batches = 2;
     same("Fig. 3 system, odd counts", &c);
