@@ -13,6 +13,8 @@
 #   FIGURES_QUICK=1 examples/sweep.sh   small (a few minutes), into build/figures-quick/
 #   FIGURES_DIR=dir                output directory instead
 #   FIGURES_JOBS=2                 runs in parallel
+#   SWEEP_POINTS="0.9:2:20:10 ..."  only these points (alpha:mu:L:U)
+#   SWEEP_SEED=S                   seed of every run [1] (examples/seeds.sh)
 set -eu
 cd "$(dirname "$0")/.."
 SIM=build/couette-sim
@@ -29,6 +31,10 @@ mkdir -p "$OUT/runs"
 
 # one line per run: alpha mu L U
 list() {
+    if [ -n "${SWEEP_POINTS:-}" ]; then
+        for p in $SWEEP_POINTS; do echo "$p" | tr ':' ' '; done
+        return
+    fi
     for alpha in 1 0.9 0.8; do
         for mu in 0.5 1 2; do
             for p in $POINTS; do
@@ -68,7 +74,7 @@ run_one() {
         "$SIM" --quiet --resume "$ck" --checkpoint "$ck" --checkpoint-every 300 >"$f.part" 2>"$OUT/runs/$tag.err"
     else
         "$SIM" --quiet --alpha22 "$alpha" --mu "$mu" --omega 1 --L "$L" --U "$U" --N2 "$1" --N1 "$1" --layers "$2" \
-            --t-transient "$3" --t-average "$4" --batches 10 --seed 1 \
+            --t-transient "$3" --t-average "$4" --batches 10 --seed "${SWEEP_SEED:-1}" \
             --checkpoint "$ck" --checkpoint-every 300 >"$f.part" 2>"$OUT/runs/$tag.err"
     fi && mv "$f.part" "$f" && rm -f "$ck" && echo "sweep: $tag done" >&2 ||
         echo "sweep: $tag FAILED (see $OUT/runs/$tag.err)" >&2
@@ -76,7 +82,7 @@ run_one() {
 }
 
 if [ "$JOBS" -gt 1 ]; then
-    export OUT FIGURES_QUICK SIM
+    export OUT FIGURES_QUICK SIM SWEEP_SEED
     list | xargs -P "$JOBS" -n 4 sh -c "$(sed -n '/^run_one()/,/^}/p' "$0"); run_one \"\$@\"" sh
 else
     list | while read -r alpha mu L U; do run_one "$alpha" "$mu" "$L" "$U"; done
