@@ -7,6 +7,9 @@
 #   sh examples/seeds.sh                    the L = 20 point alpha = 0.9, mu = 2, U = 10,
 #                                           8 seeds, 2 at a time (~10 minutes)
 #   POINT=1:1:8:10 SEEDS=8 JOBS=2 sh examples/seeds.sh
+#   EXTRA="--dt 0.0015" NAME=dt0.0015 SEEDS=4 sh examples/seeds.sh
+#                                           the same with further couette-sim flags
+#                                           (SWEEP_EXTRA of sweep.sh), kept apart by NAME
 #
 # Runs go to examples/figures/seeds/s<seed>/runs/; the table to
 # examples/figures/seeds/<point>.tsv, columns: quantity, mean over the seeds, their
@@ -18,11 +21,13 @@ cd "$(dirname "$0")/.."
 POINT=${POINT:-0.9:2:20:10}
 SEEDS=${SEEDS:-8}
 JOBS=${JOBS:-2}
-DIR=examples/figures/seeds
+EXTRA=${EXTRA:-}
+DIR=examples/figures/seeds${NAME:+/$NAME}
+[ -z "$EXTRA" ] || [ -n "${NAME:-}" ] || { echo "seeds: EXTRA needs a NAME" >&2; exit 2; }
 tag=$(echo "$POINT" | awk -F: '{ printf "a%s_mu%s_L%s_U%s", $1, $2, $3, $4 }')
 mkdir -p "$DIR"
 seq 1 "$SEEDS" | xargs -P "$JOBS" -I{} env FIGURES_DIR="$DIR/s{}" SWEEP_SEED={} SWEEP_POINTS="$POINT" \
-    sh examples/sweep.sh
+    SWEEP_EXTRA="$EXTRA" sh examples/sweep.sh
 files=$(seq 1 "$SEEDS" | while read -r s; do echo "$DIR/s$s/runs/$tag.tsv"; done)
 # shellcheck disable=SC2086
 awk -F '\t' '
@@ -44,5 +49,5 @@ awk -F '\t' '
             } else printf "\t-\t-\n"
         }
     }' $files >"$DIR/$tag.tsv"
-echo "seeds: $SEEDS seeds of $tag -> $DIR/$tag.tsv" >&2
+echo "seeds: $SEEDS seeds of $tag${EXTRA:+ with $EXTRA} -> $DIR/$tag.tsv" >&2
 cat "$DIR/$tag.tsv"

@@ -15,6 +15,7 @@
 #   FIGURES_JOBS=2                 runs in parallel
 #   SWEEP_POINTS="0.9:2:20:10 ..."  only these points (alpha:mu:L:U)
 #   SWEEP_SEED=S                   seed of every run [1] (examples/seeds.sh)
+#   SWEEP_EXTRA="--dt 0.0015"      further couette-sim flags (they override the sizes)
 set -eu
 cd "$(dirname "$0")/.."
 SIM=build/couette-sim
@@ -74,7 +75,7 @@ run_one() {
         "$SIM" --quiet --resume "$ck" --checkpoint "$ck" --checkpoint-every 300 >"$f.part" 2>"$OUT/runs/$tag.err"
     else
         "$SIM" --quiet --alpha22 "$alpha" --mu "$mu" --omega 1 --L "$L" --U "$U" --N2 "$1" --N1 "$1" --layers "$2" \
-            --t-transient "$3" --t-average "$4" --batches 10 --seed "${SWEEP_SEED:-1}" \
+            --t-transient "$3" --t-average "$4" --batches 10 --seed "${SWEEP_SEED:-1}" ${SWEEP_EXTRA:-} \
             --checkpoint "$ck" --checkpoint-every 300 >"$f.part" 2>"$OUT/runs/$tag.err"
     fi && mv "$f.part" "$f" && rm -f "$ck" && echo "sweep: $tag done" >&2 ||
         echo "sweep: $tag FAILED (see $OUT/runs/$tag.err)" >&2
@@ -82,7 +83,7 @@ run_one() {
 }
 
 if [ "$JOBS" -gt 1 ]; then
-    export OUT FIGURES_QUICK SIM SWEEP_SEED
+    export OUT FIGURES_QUICK SIM SWEEP_SEED SWEEP_EXTRA
     list | xargs -P "$JOBS" -n 4 sh -c "$(sed -n '/^run_one()/,/^}/p' "$0"); run_one \"\$@\"" sh
 else
     list | while read -r alpha mu L U; do run_one "$alpha" "$mu" "$L" "$U"; done
