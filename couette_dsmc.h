@@ -56,6 +56,9 @@
      * free flight y -> y + v_y dt; a particle that reaches a wall is re-emitted by
        Maxwell's diffuse law at T_w with the wall velocity +-U/2 (normal component
        from the Rayleigh law) and flies the rest of the step.
+   The three are applied one after the other (a first-order splitting): the shear
+   viscosity carries an O(nu dt) error, about +0.4 % at dt = 3e-3 (measured: it
+   vanishes at dt = 1.5e-3; README, sweep notes).
    The steady state is reached from total equilibrium at T_w (or, optionally, from
    equilibrium plus a linear shear profile).
 
