@@ -667,6 +667,12 @@ static double couette_dsmc__wall(couette_dsmc *s, int sp, double y0, double *vx,
     return y > h ? h : (y < -h ? -h : y);
 }
 
+/* y of the centre of layer I */
+static double couette_dsmc__layer_centre(const couette_dsmc *s, int I)
+{
+    return -0.5 * s->cfg.L + (I + 0.5) * s->dy;
+}
+
 static int couette_dsmc__layer(const couette_dsmc *s, double y)
 {
     int I = (int)((y + 0.5 * s->cfg.L) / s->dy);
@@ -1296,7 +1302,7 @@ COUETTE_DSMC_DEF int couette_dsmc_instant(const couette_dsmc *s, int sp, couette
         double n, u[3], T;
         couette_dsmc_cell *o = out + I;
         COUETTE_DSMC_MEMSET(o, 0, sizeof *o);
-        o->y = -0.5 * s->cfg.L + (I + 0.5) * s->dy;
+        o->y = couette_dsmc__layer_centre(s, I);
         couette_dsmc__moments(s, sp, I, &n, u, &T);
         o->n = n; o->ux = u[0]; o->uy = u[1]; o->uz = u[2];
         o->T = T > 0 ? T / COUETTE_DSMC__TW : 0.0;
@@ -1331,7 +1337,7 @@ static int couette_dsmc__bulk_layer(const couette_dsmc *s, int b, int I, int wit
     int d = c->d;
     if (!couette_dsmc__raw_cells(s, 2, b, I, I + 1, &r2)) return 0;
     couette_dsmc__central(&r2, 1.0, r2.u, P, q, &o->T2, d);
-    o->y = -0.5 * c->L + (I + 0.5) * s->dy;
+    o->y = couette_dsmc__layer_centre(s, I);
     o->n2 = r2.n;
     o->nu2 = r2.n * COUETTE_DSMC_SQRT(2.0 * o->T2);                 /* nu2 = (n2/n2-bar) sqrt(2 T2) */
     o->ux = r2.u[0];
@@ -1354,9 +1360,6 @@ static int couette_dsmc__bulk_layer(const couette_dsmc *s, int b, int I, int wit
     return 1;
 }
 
-/* All bulk quantities from batch b (-1: pooled), in four scans over the layers
-   (no per-layer storage): s(0); the scale of s in the bulk; the degree-4 fits of
-   u_2x(s), T_2(s); the coefficients. ok[k] = 0 where undefined (e.g. eta at a = 0). */
 /* The impurity's quantities need samples of it in every bulk layer (a gas-only run,
    N1 = 0, or a few impurity particles, give the gas's quantities alone). */
 static int couette_dsmc__impurity_everywhere(const couette_dsmc *s, int b, double hb)
@@ -1365,11 +1368,14 @@ static int couette_dsmc__impurity_everywhere(const couette_dsmc *s, int b, doubl
     int I;
     if (s->cfg.N1 == 0) return 0;
     for (I = 0; I < s->cfg.layers; ++I)
-        if (COUETTE_DSMC_FABS(-0.5 * s->cfg.L + (I + 0.5) * s->dy) <= hb && !couette_dsmc__raw_cells(s, 1, b, I, I + 1, &r))
+        if (COUETTE_DSMC_FABS(couette_dsmc__layer_centre(s, I)) <= hb && !couette_dsmc__raw_cells(s, 1, b, I, I + 1, &r))
             return 0;
     return 1;
 }
 
+/* All bulk quantities from batch b (-1: pooled), in four scans over the layers
+   (no per-layer storage): s(0); the scale of s in the bulk; the degree-4 fits of
+   u_2x(s), T_2(s); the coefficients. ok[k] = 0 where undefined (e.g. eta at a = 0). */
 static int couette_dsmc__bulk_values(const couette_dsmc *s, int b, double frac, double *v, int *ok, int *nbulk)
 {
     const couette_dsmc_config *c = &s->cfg;
@@ -1388,7 +1394,7 @@ static int couette_dsmc__bulk_values(const couette_dsmc *s, int b, double frac, 
         nb = 0;
         for (I = 0; I < M; ++I) {
             couette_dsmc__bl L;
-            double sc, yc = -0.5 * c->L + (I + 0.5) * s->dy;
+            double sc, yc = couette_dsmc__layer_centre(s, I);
             int inbulk = COUETTE_DSMC_FABS(yc) <= hb;
             if (!couette_dsmc__bulk_layer(s, b, I, with1 && pass == 3 && inbulk, &L)) return COUETTE_DSMC_ESTATE;
             /* s(y) = int_0^y nu2 dy', trapezoid-free: nu2 is constant over a layer */
