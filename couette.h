@@ -95,7 +95,9 @@ enum {
     COUETTE_OK = 0,
     COUETTE_EDOMAIN = -1,      /* argument outside the documented domain (NaN, Inf, ...) */
     COUETTE_ENOSOLUTION = -2,  /* the equations have no solution on the physical branch */
-    COUETTE_ENOCONVERGE = -3   /* iteration or quadrature budget exhausted */
+    COUETTE_ENOCONVERGE = -3,  /* iteration or quadrature budget exhausted */
+    COUETTE_EDIVERGE = -4      /* the impurity's temperature ratio diverges: (n9) has no
+                                  finite root (heavy impurities on the continued side) */
 };
 
 /* Static English description of a status code (never NULL). */
@@ -1975,6 +1977,9 @@ COUETTE_DEF const char *couette_strerror(int status)
                "the end of the continued branch)";
     case COUETTE_ENOCONVERGE:
         return "iteration or quadrature budget exhausted before the requested accuracy";
+    case COUETTE_EDIVERGE:
+        return "the impurity's temperature ratio diverges: (n9) has no finite root, the impurity "
+               "gains energy at every temperature ratio (heavy impurity below a_th)";
     default:
         return "unknown couette status code";
     }
@@ -2051,56 +2056,6 @@ COUETTE_DEF int couette_brent(couette_fn f, void *ctx, double lo, double hi, dou
         return COUETTE_EDOMAIN;
     if (max_iter <= 0) max_iter = 200;
     return couette__brent_core(f, ctx, lo, f(lo, ctx), hi, f(hi, ctx), xtol, max_iter, out);
-}
-
-/* Brent's minimizer (same book, ch. 5, "fmin"): golden section + parabolic steps.
-   Finds a local minimum of f in [a, b]; the location is good to ~sqrt(eps), the
-   value to ~eps (it is stationary there). */
-static int couette__brent_min(couette_fn f, void *ctx, double a, double b, int max_iter,
-                              double *xmin, double *fmin)
-{
-    const double cgold = 0.3819660112501051, tol = 1.5e-8;
-    double x, w, v, fx, fw, fv, d = 0.0, e = 0.0;
-    int it;
-    x = w = v = a + cgold * (b - a);
-    fx = fw = fv = f(x, ctx);
-    for (it = 0; it < max_iter; ++it) {
-        double xm = 0.5 * (a + b), tol1 = tol * COUETTE_FABS(x) + 1e-300, tol2 = 2.0 * tol1, u, fu;
-        if (COUETTE_FABS(x - xm) <= tol2 - 0.5 * (b - a)) {
-            *xmin = x; *fmin = fx;
-            return COUETTE_OK;
-        }
-        if (COUETTE_FABS(e) > tol1) {
-            double r = (x - w) * (fx - fv), q = (x - v) * (fx - fw), p = (x - v) * q - (x - w) * r, etemp;
-            q = 2.0 * (q - r);
-            if (q > 0) p = -p; else q = -q;
-            etemp = e; e = d;
-            if (COUETTE_FABS(p) >= COUETTE_FABS(0.5 * q * etemp) || p <= q * (a - x) || p >= q * (b - x)) {
-                e = (x >= xm ? a : b) - x;
-                d = cgold * e;
-            } else {
-                d = p / q;
-                u = x + d;
-                if (u - a < tol2 || b - u < tol2) d = xm >= x ? tol1 : -tol1;
-            }
-        } else {
-            e = (x >= xm ? a : b) - x;
-            d = cgold * e;
-        }
-        u = COUETTE_FABS(d) >= tol1 ? x + d : x + (d > 0 ? tol1 : -tol1);
-        fu = f(u, ctx);
-        if (fu != fu) return COUETTE_EDOMAIN;
-        if (fu <= fx) {
-            if (u >= x) a = x; else b = x;
-            v = w; fv = fw; w = x; fw = fx; x = u; fx = fu;
-        } else {
-            if (u < x) a = u; else b = u;
-            if (fu <= fw || w == x) { v = w; fv = fw; w = u; fw = fu; }
-            else if (fu <= fv || v == x || v == w) { v = u; fv = fu; }
-        }
-    }
-    *xmin = x; *fmin = fx;
-    return COUETTE_ENOCONVERGE;
 }
 
 /* ---------------------------------------------------------------------------------
@@ -2239,36 +2194,6 @@ COUETTE_DEF double couette_a_threshold_ns(int d, double alpha22, int coefficient
     return COUETTE_SQRT(0.5 * d * z / eta);
 }
 
-/* Root function of the gas solve: f(gamma) = a^2(gamma) - a^2, eq. (III.9). The last
-   evaluated state is kept (Brent's final point is always an evaluated point, so the
-   solution is usually reused without another quadrature). */
-typedef struct {
-    int d, coarse;                 /* coarse: level-0 rule only (for far-off Newton steps) */
-    double zeta, a2;
-    const couette_options *opt;
-    couette_options opt_coarse;
-    couette__gasgam last, best;
-    int status, neval, have_best;
-} couette__gasroot;
-
-static double couette__gas_f(double gamma, void *ctx)
-{
-    couette__gasroot *r = (couette__gasroot *)ctx;
-    int st = couette__gas_eval(r->d, r->zeta, gamma, r->coarse ? &r->opt_coarse : r->opt, &r->last);
-    double f;
-    r->neval += r->last.I.neval;
-    if (st == COUETTE_EDOMAIN) { r->status = st; return NAN; }
-    if (!(r->last.D > 0)) return NAN;      /* off the physical branch (D > 0 there) */
-    f = r->last.N / r->last.D - r->a2;
-    if (r->coarse) return f;
-    if (st != COUETTE_OK) r->status = st;
-    if (!r->have_best || COUETTE_FABS(f) <= COUETTE_FABS(r->best.N / r->best.D - r->a2)) {
-        r->best = r->last;
-        r->have_best = 1;
-    }
-    return f;
-}
-
 /* (III.9) at gamma = 0 in closed form: Fhat(0, z) from couette__fhat0. */
 static void couette__gas_at_zero(int d, double zeta, couette__gasgam *g)
 {
@@ -2298,9 +2223,6 @@ static void couette__gas_at_zero(int d, double zeta, couette__gasgam *g)
     g->D = 2.0 / (c * c * c);
 }
 
-/* Solves (III.9) for gamma at a given a. Physical branch: the root connected to
-   gamma = 0 at a = a_th, i.e. gamma > 0 for a > a_th and, on the continuation, the
-   first root below 0 for a < a_th. */
 /* d(a^2)/d gamma at state g, exact: dF_{0,m}/dgamma = Fhat_{1,m} and
    dF_{1,m}/dgamma = Fhat_{2,m}, so N' = -(2 Fhat20 + d Fhat10), D' = Fhat12 + 2 Fhat22. */
 static double couette__gas_slope(const couette__gasgam *g)
@@ -2311,123 +2233,215 @@ static double couette__gas_slope(const couette__gasgam *g)
     return (dN * g->D - g->N * dD) / (g->D * g->D);
 }
 
-/* Solves (III.9) for gamma at a given a: f(gamma) = a^2(gamma) - a^2 = 0 on the
-   physical branch, where f increases with gamma (gamma > 0 for a > a_th; for
-   a < a_th the continued branch gamma in (gamma_min, 0)).
-   Newton's method with the exact slope, kept inside the bracket of evaluated signs,
-   gets within ~1e-6 of the root in 1-4 steps from the first-order start; Brent's
-   method then finishes on [x, x + 2dx], which straddles the root, in 2-3 steps.
-   A slope <= 0 on the continued side means the turning point of a^2(gamma) was
-   passed: Brent's minimizer then decides between a root and a < a_min. */
+/* ---------------------------------------------------------------------------------
+   The physical branch of (III.9) and its root.
+   a^2(gamma) = N/D is explicit; the physical branch is the one connected to gamma = 0
+   at a = a_th, along which a^2 increases with gamma: gamma > 0 for a > a_th, and on the
+   continuation gamma in [gamma_min, 0) for a < a_th, where gamma_min is either the
+   turning point of a^2(gamma) (a_min^2 = a^2(gamma_min) > 0, the slope vanishes) or,
+   for weak inelasticity, the zero of a^2 (a_min = 0). A point of the continued side is
+   on the branch iff D > 0 and d(a^2)/dgamma > 0 there.
+   --------------------------------------------------------------------------------- */
+typedef struct {
+    int d;
+    double zeta, a2;               /* a2: the target a^2 (0 for couette_a_min) */
+    couette_options fine, coarse;  /* coarse: the level-0 rule alone (~13 nodes, ~1e-3) */
+    couette__gasgam g;             /* state of the last evaluation */
+    int neval;
+} couette__gasctx;
+
+/* Evaluates the state at gamma; returns 1 if it is a point of the branch's domain
+   (integrals evaluated, D > 0, and on the continued side a positive slope), 0 if not.
+   f = a^2(gamma) - a2, s = its slope. */
+static int couette__gas_point(couette__gasctx *c, double gamma, int fine, double *f, double *s)
+{
+    int st = couette__gas_eval(c->d, c->zeta, gamma, fine ? &c->fine : &c->coarse, &c->g);
+    c->neval += c->g.I.neval;
+    if (st == COUETTE_EDOMAIN || !(c->g.D > 0)) return 0;
+    *f = c->g.N / c->g.D - c->a2;
+    *s = couette__gas_slope(&c->g);
+    if (!(*f == *f) || !(*s == *s)) return 0;
+    return !(gamma < 0) || *s > 0;
+}
+
+/* Root functions for Brent (fine rule): the slope, and f. */
+static double couette__gas_slope_f(double gamma, void *ctx)
+{
+    couette__gasctx *c = (couette__gasctx *)ctx;
+    int st = couette__gas_eval(c->d, c->zeta, gamma, &c->fine, &c->g);
+    c->neval += c->g.I.neval;
+    return st == COUETTE_EDOMAIN || !(c->g.D > 0) ? NAN : couette__gas_slope(&c->g);
+}
+
+static double couette__gas_f(double gamma, void *ctx)
+{
+    couette__gasctx *c = (couette__gasctx *)ctx;
+    int st = couette__gas_eval(c->d, c->zeta, gamma, &c->fine, &c->g);
+    c->neval += c->g.I.neval;
+    return st == COUETTE_EDOMAIN || !(c->g.D > 0) ? NAN : c->g.N / c->g.D - c->a2;
+}
+
+/* Near the turning point a^2 - a_min^2 ~ k (gamma - gamma_min)^2 is flat in gamma; its
+   square root psi is linear there, so the root is solved for in psi:
+   psi(gamma) - psi_target with psi = sqrt(a^2(gamma) - a_min^2). c->a2 holds a_min^2. */
+typedef struct { couette__gasctx *c; double target; } couette__psictx;
+static double couette__gas_psi_f(double gamma, void *ctx)
+{
+    couette__psictx *p = (couette__psictx *)ctx;
+    double f = couette__gas_f(gamma, p->c);
+    return f == f ? COUETTE_SQRT(f > 0 ? f : 0.0) - p->target : NAN;
+}
+
+/* The turning point of a^2(gamma) between lo (slope <= 0 or off the domain) and hi
+   (slope > 0, on the branch), as the root of the exact slope by Brent's method:
+   gamma_min to ~root_tol (a minimizer would find it only to ~sqrt(eps)). A left end
+   off the domain (D <= 0) is first moved towards hi by bisection until the slope is
+   defined. Leaves the state at gamma_min in c->g. */
+static int couette__turning(couette__gasctx *c, double lo, double hi, double *gamma_min)
+{
+    couette_root root;
+    double slo = couette__gas_slope_f(lo, c), shi;
+    int k;
+    for (k = 0; k < 60 && !(slo == slo); ++k) {     /* off the domain: bisect */
+        double m = 0.5 * (lo + hi), sm = couette__gas_slope_f(m, c);
+        if (sm == sm && sm > 0) hi = m;
+        else { lo = m; slo = sm; }
+    }
+    if (!(slo == slo)) return COUETTE_ENOCONVERGE;
+    shi = couette__gas_slope_f(hi, c);
+    if (slo > 0 || !(shi > 0)) return COUETTE_ENOCONVERGE;   /* not a bracket: not expected */
+    k = couette__brent_core(couette__gas_slope_f, c, lo, slo, hi, shi, c->fine.root_tol * COUETTE_FABS(hi),
+                            c->fine.max_iter, &root);
+    if (k != COUETTE_OK) return COUETTE_ENOCONVERGE;
+    *gamma_min = root.x;
+    if (c->g.gamma != root.x) couette__gas_slope_f(root.x, c);
+    return COUETTE_OK;
+}
+
+/* Solves (III.9) for gamma at a given a, f(gamma) = a^2(gamma) - a^2 = 0 on the
+   physical branch, where f increases: the root is in (0, inf) if f(0) = a_th^2 - a^2
+   < 0, else in [gamma_min, 0).
+   1. Newton's method with the exact slope on the level-0 rule (13 nodes) from the
+      first-order start, to ~1e-3: cheap proposals, trusted for nothing else.
+   2. Newton's method on the converged rule, safeguarded by the bracket [lo, hi] of
+      evaluated signs (f(lo) < 0 < f(hi), both on the branch): a step that leaves the
+      bracket, or does not halve the previous one, is replaced by bisection; with one
+      side still open, a step may at most double (continued side) or quadruple |gamma|.
+      It stops at an evaluated point when the Newton step is below root_tol |gamma| or
+      below the rounding level of f.
+      Slow (linear) convergence with the bracket still open means a near-double root,
+      the turning point: the doubled Newton step (the step for a double root) is tried.
+   3. On the continued side, a point with slope <= 0 or D <= 0 lies past the turning
+      point: gamma_min is then bracketed and found (couette__turning, the same code as
+      couette_a_min). f(gamma_min) > 0 means a < a_min (no solution); |f| within
+      rounding of 0 gives gamma_min itself (a = a_min); otherwise the root lies in
+      (gamma_min, hi] and is found in psi (couette__gas_psi_f). */
 static int couette__gas_solve(int d, double alpha22, double a, const couette_options *opt,
                               couette__gasgam *out, int *neval)
 {
-    couette_options o = couette__opts(opt);
-    couette__gasroot r;
+    couette__gasctx c;
     couette__gasgam g0s;
-    couette_root root;
-    double zeta = 0.5 * (1.0 - alpha22), c = 1.0 + zeta, a2 = a * a;
-    double ath2 = 0.5 * d * zeta * c * c, f0, g1, lo, hi, x, fx = 0, dx = 0, xb, fb;
-    int st, k, finish = 0;
+    double zeta = 0.5 * (1.0 - alpha22), cz = 1.0 + zeta, a2 = a * a;
+    double ath2 = 0.5 * d * zeta * cz * cz, f0, s0, x, f = 0, s = 0, dx, prev_dx = HUGE_VAL;
+    double lo, hi, tolx, ftol = 16.0 * DBL_EPSILON * (a2 + ath2);
+    int cont, k, st = COUETTE_OK, found = 0;
 
-    r.d = d; r.zeta = zeta; r.a2 = a2; r.opt = &o;
-    r.opt_coarse = o; r.opt_coarse.max_levels = 0;
-    r.status = COUETTE_OK; r.neval = 0; r.have_best = 0; r.coarse = 1;
+    c.d = d; c.zeta = zeta; c.a2 = a2; c.neval = 0;
+    c.fine = couette__opts(opt);
+    c.coarse = c.fine; c.coarse.max_levels = 0;
     couette__gas_at_zero(d, zeta, &g0s);
-    f0 = ath2 - a2;                                  /* f(0) = a_th^2 - a^2 */
-    if (f0 == 0.0) { *out = g0s; *neval = 0; return COUETTE_OK; }
-    /* first order in gamma: f ~ f0 + gamma slope0 */
-    g1 = -f0 / couette__gas_slope(&g0s);
-    if (f0 < 0) {
+    f0 = ath2 - a2;                                  /* f(0) = a_th^2 - a^2, exact */
+    *neval = 0;
+    if (f0 == 0.0) { *out = g0s; return COUETTE_OK; }
+    s0 = couette__gas_slope(&g0s);
+    cont = f0 > 0;
+    lo = cont ? -HUGE_VAL : 0.0;
+    hi = cont ? 0.0 : HUGE_VAL;
+    x = -f0 / s0;                                    /* first order in gamma */
+    if (!cont) {
         /* for large gamma, N -> d and D -> J/gamma with J = int e^{-cw} w^2/c(w)^2
-           ~ 1/c + zeta/(2c^2): gamma ~ a^2 J/d */
-        double gu = a2 * (1.0 / c + 0.5 * zeta / (c * c)) / d;
-        lo = 0.0; hi = HUGE_VAL;
-        x = g1 > gu ? g1 : g1 + gu * g1 / (g1 + gu);
-    } else {
-        lo = -HUGE_VAL; hi = 0.0;
-        x = g1;
+           ~ 1/c + zeta/(2c^2): gamma ~ a^2 J/d; blend the two estimates */
+        double gu = a2 * (1.0 / cz + 0.5 * zeta / (cz * cz)) / d;
+        x = x > gu ? x : x + gu * x / (x + gu);
     }
-    for (k = 0; k < 100 && !finish; ++k) {
-        double s, xn;
-        fx = couette__gas_f(x, &r);
-        if (fx != fx) {                              /* off the branch (D <= 0) */
-            if (r.status == COUETTE_EDOMAIN) return r.status;
-            if (r.coarse) { r.coarse = 0; --k; continue; }
-            if (lo == -HUGE_VAL || hi == HUGE_VAL) return COUETTE_ENOSOLUTION;
-            x = 0.5 * (lo + hi);
-            continue;
+
+    /* 1. coarse Newton: proposals only */
+    for (k = 0; k < 30; ++k) {
+        double xn;
+        if (!couette__gas_point(&c, x, 0, &f, &s) || !(s > 0)) break;
+        dx = -f / s;
+        xn = x + dx;
+        if (cont ? !(xn < 0 && xn >= 2.0 * x) : !(xn > 0.25 * x && xn < 4.0 * x)) break;
+        x = xn;
+        if (COUETTE_FABS(dx) <= 1e-3 * COUETTE_FABS(x)) break;
+    }
+
+    /* 2. safeguarded Newton on the converged rule */
+    for (k = 0; k < c.fine.max_iter; ++k) {
+        double xn;
+        int on = couette__gas_point(&c, x, 1, &f, &s);
+        if (!on) {
+            if (!cont) return COUETTE_ENOCONVERGE;   /* D > 0 for gamma > 0: not expected */
+            break;                                    /* past the turning point: 3. */
         }
-        if (fx == 0 && !r.coarse) break;
-        s = couette__gas_slope(&r.last);
-        if (r.coarse) {
-            /* Newton steps far from the root use the level-0 rule (~13 nodes); once
-               a step is below 1e-3 relative, the converged one takes over */
-            dx = fx != 0 && s > 0 ? -fx / s : 0.0;
-            if (!(s > 0) || COUETTE_FABS(dx) <= 1e-3 * COUETTE_FABS(x)) {
-                r.coarse = 0;
-                --k;
-                continue;                              /* redo this point, converged */
-            }
-            xn = x + dx;
-            if (f0 > 0 && xn < 2.0 * x) xn = 2.0 * x;
-            if (!(xn > lo && xn < hi)) { r.coarse = 0; --k; continue; }
-            x = xn;
-            continue;
-        }
-        if (!(s > 0)) {
-            double gm, fm;
-            if (f0 < 0 || fx < 0 || lo != -HUGE_VAL) return COUETTE_ENOCONVERGE;  /* not expected */
-            /* continued side, f > 0 everywhere so far, and the turning point of
-               a^2(gamma) lies between x and hi (the last point with a positive slope) */
-            if (couette__brent_min(couette__gas_f, &r, x, hi, o.max_iter, &gm, &fm) != COUETTE_OK || fm > 0)
-                return COUETTE_ENOSOLUTION;
-            lo = gm;
-            x = gm; fx = fm;
+        if (f == 0) { found = 1; break; }
+        if (f < 0) lo = x; else hi = x;
+        dx = -f / s;
+        /* converged: the step is below root_tol |gamma|, or below the rounding level
+           of f (a few ulps of a^2) over the slope, where gamma is as good as a fixes it */
+        tolx = c.fine.root_tol * COUETTE_FABS(x) + 4.0 * DBL_EPSILON * (a2 + ath2) / s;
+        if (COUETTE_FABS(dx) <= tolx || hi - lo <= tolx) {
+            found = 1;
             break;
         }
-        if (fx < 0) lo = x; else hi = x;
-        dx = -fx / s;
-        if (COUETTE_FABS(dx) <= 1e-6 * COUETTE_FABS(x)) finish = 1;
         xn = x + dx;
-        if (f0 > 0 && xn < 2.0 * x) xn = 2.0 * x;     /* the continued branch is short */
-        if (!(xn > lo && xn < hi)) {
-            if (lo != -HUGE_VAL && hi != HUGE_VAL) xn = 0.5 * (lo + hi);
-            else xn = hi == HUGE_VAL ? 2.0 * lo : 2.0 * hi;
-            finish = 0;
+        if (lo > -HUGE_VAL && hi < HUGE_VAL) {
+            if (!(xn > lo && xn < hi) || COUETTE_FABS(dx) > 0.5 * COUETTE_FABS(prev_dx)) xn = 0.5 * (lo + hi);
+        } else if (cont) {                            /* lo open: f > 0 so far, dx < 0 */
+            if (COUETTE_FABS(dx) > 0.3 * COUETTE_FABS(prev_dx)) xn = x + 2.0 * dx;   /* near-double root */
+            if (xn < 2.0 * x) xn = 2.0 * x;
+        } else {                                      /* hi open: f < 0 so far, dx > 0 */
+            if (xn > 4.0 * x) xn = 4.0 * x;
         }
-        if (finish) break;
+        prev_dx = xn - x;
         x = xn;
     }
-    if (fx == 0) {
-        root.x = x; root.fx = 0; root.iterations = 0; st = COUETTE_OK;
-    } else {
-        if (finish) {
-            xb = x + 2.0 * dx;                          /* straddles the root ... */
-            if (!(xb > lo && xb < hi)) xb = fx < 0 ? hi : lo;
-            fb = couette__gas_f(xb, &r);
-            if (fb != fb || (fb < 0) == (fx < 0)) {     /* ... or fall back on the bracket */
-                if (lo == -HUGE_VAL || hi == HUGE_VAL) return COUETTE_ENOCONVERGE;
-                xb = fx < 0 ? hi : lo;
-                fb = couette__gas_f(xb, &r);
+    *neval = c.neval;
+    if (found) {
+        *out = c.g;
+        return c.g.status;
+    }
+    if (k == c.fine.max_iter) return COUETTE_ENOCONVERGE;
+
+    /* 3. x lies past the turning point, hi (f > 0, slope > 0) before it */
+    {
+        couette_root root;
+        couette__psictx p;
+        double gm, fm;
+        st = couette__turning(&c, x, hi, &gm);
+        if (st == COUETTE_OK) {
+            fm = c.g.N / c.g.D - a2;
+            if (fm > ftol) st = COUETTE_ENOSOLUTION;            /* a < a_min */
+            else if (fm >= -ftol) *out = c.g;                   /* a = a_min: gamma_min */
+            else {
+                c.a2 = c.g.N / c.g.D;                           /* psi about a_min^2 */
+                p.c = &c;
+                p.target = COUETTE_SQRT(a2 - c.a2);
+                st = couette__brent_core(couette__gas_psi_f, &p, gm, -p.target, hi,
+                                         couette__gas_psi_f(hi, &p), c.fine.root_tol * COUETTE_FABS(gm),
+                                         c.fine.max_iter, &root);
+                if (st == COUETTE_OK) {
+                    if (c.g.gamma != root.x) couette__gas_f(root.x, &c);
+                    *out = c.g;
+                } else {
+                    st = COUETTE_ENOCONVERGE;
+                }
             }
-        } else {
-            if (lo == -HUGE_VAL || hi == HUGE_VAL) return COUETTE_ENOCONVERGE;
-            x = lo; fx = couette__gas_f(lo, &r);
-            xb = hi; fb = couette__gas_f(hi, &r);
+            if (st == COUETTE_OK) st = out->status;
         }
-        st = couette__brent_core(couette__gas_f, &r, x, fx, xb, fb, o.root_tol * COUETTE_FABS(x),
-                                 o.max_iter, &root);
     }
-    *neval = r.neval;
-    if (st != COUETTE_OK) return st == COUETTE_EDOMAIN ? COUETTE_ENOCONVERGE : st;
-    if (r.have_best && r.best.gamma == root.x) *out = r.best;
-    else if (r.last.gamma == root.x) *out = r.last;
-    else {
-        couette__gas_eval(d, zeta, root.x, &o, out);
-        *neval += out->I.neval;
-    }
-    return r.status;
+    *neval = c.neval;
+    return st;
 }
 
 
@@ -2550,30 +2564,35 @@ static double couette__imp_f(double lchi, void *ctx)
     return f;
 }
 
-/* Root of f(x = log chi) = 0 near x0. Phi increases through its physical root (it
-   tends to 0- as chi -> 0 and is positive for chi -> infinity), so steps go in the
-   direction of increasing f: the first with slope s0 (an estimate, overshooting the
-   predicted root by r->overshoot), later ones by
-   secant extrapolation overshooting the predicted root by 20% (safeguarded to
-   [1/4, 4] times the previous step, and doubling when the secant is useless) until
-   the sign changes; Brent's method then works on that bracket. */
-static int couette__imp_root(couette__improot *r, double x0, double s0, int max_iter, couette_root *root)
+/* A root of f(x = log chi) = 0 near x0, where f crosses zero upwards (the stable
+   root: Phi > 0 means the impurity loses energy). f < 0 for chi -> 0 (Phi -> 0-) and
+   f -> Phi_inf for chi -> infinity (couette__imp_phi_inf). From x0 the steps go in
+   the direction of increasing f: the first with slope s0 (an estimate, overshooting
+   the predicted root by r->overshoot), later ones by secant extrapolation
+   overshooting by 20 % (safeguarded to [1/4, 4] times the previous step, doubling
+   when the secant is useless), x kept in [-700, 700] (chi = e^x finite), until the
+   sign changes; Brent's method then works on that bracket. If f stays negative
+   upwards, the stable root can only lie below x0, beyond a positive bump of f
+   (f turns down again before Phi_inf < 0: a second, unstable root above it): f is
+   scanned downwards for a positive value, then for the negative one below it.
+   COUETTE__NOROOT: f < 0 everywhere it was looked at. */
+#define COUETTE__NOROOT 1
+static int couette__imp_bracket(couette__improot *r, double x, double fx, double step, double *xa, double *fa,
+                                double *xb, double *fb)
 {
-    double x = x0, fx = couette__imp_f(x, r), step, xp, fp;
     int k;
-    if (fx != fx) return r->status != COUETTE_OK ? r->status : COUETTE_ENOSOLUTION;
-    if (fx == 0) { root->x = x; root->fx = 0; root->iterations = 0; return COUETTE_OK; }
-    step = s0 > 0 ? -r->overshoot * fx / s0 : (fx > 0 ? -0.25 : 0.25);
-    if ((step > 0) == (fx > 0)) step = fx > 0 ? -0.25 : 0.25;   /* go uphill */
-    if (COUETTE_FABS(step) > 2.0) step = step > 0 ? 2.0 : -2.0;
-    if (COUETTE_FABS(step) < 1e-10) step = step > 0 ? 1e-10 : -1e-10;
     for (k = 0; k < 80; ++k) {
-        xp = x; fp = fx;
+        double xp = x, fp = fx;
         x += step;
-        if (x < -700.0 || x > 700.0) return COUETTE_ENOSOLUTION;
+        if (x < -700.0) x = -700.0;
+        if (x > 700.0) x = 700.0;
+        if (x == xp) return COUETTE__NOROOT;
         fx = couette__imp_f(x, r);
-        if (fx != fx) return r->status != COUETTE_OK ? r->status : COUETTE_ENOSOLUTION;
-        if ((fx > 0) != (fp > 0) || fx == 0) break;
+        if (fx != fx) return r->status != COUETTE_OK ? r->status : COUETTE_ENOCONVERGE;
+        if ((fx > 0) != (fp > 0) || fx == 0) {
+            *xa = xp; *fa = fp; *xb = x; *fb = fx;
+            return COUETTE_OK;
+        }
         {
             double sec = (fx - fp) / (x - xp), nstep = -1.2 * fx / sec;
             if (!(sec != 0) || (nstep > 0) != (step > 0)) nstep = 2.0 * step;
@@ -2582,9 +2601,51 @@ static int couette__imp_root(couette__improot *r, double x0, double s0, int max_
             step = nstep;
         }
     }
-    if (k == 80) return COUETTE_ENOSOLUTION;
-    if (fx == 0) { root->x = x; root->fx = 0; root->iterations = k; return COUETTE_OK; }
-    return couette__brent_core(couette__imp_f, r, xp, fp, x, fx, r->xtol, max_iter, root);
+    return COUETTE__NOROOT;
+}
+
+static int couette__imp_root(couette__improot *r, double x0, double s0, int max_iter, couette_root *root)
+{
+    double fx = couette__imp_f(x0, r), step, xa, fa, xb, fb;
+    int st, k;
+    if (fx != fx) return r->status != COUETTE_OK ? r->status : COUETTE_ENOCONVERGE;
+    if (fx == 0) { root->x = x0; root->fx = 0; root->iterations = 0; return COUETTE_OK; }
+    step = s0 > 0 ? -r->overshoot * fx / s0 : (fx > 0 ? -0.25 : 0.25);
+    if ((step > 0) == (fx > 0)) step = fx > 0 ? -0.25 : 0.25;   /* go uphill */
+    if (COUETTE_FABS(step) > 2.0) step = step > 0 ? 2.0 : -2.0;
+    if (COUETTE_FABS(step) < 1e-10) step = step > 0 ? 1e-10 : -1e-10;
+    st = couette__imp_bracket(r, x0, fx, step, &xa, &fa, &xb, &fb);
+    if (st == COUETTE__NOROOT && fx < 0) {
+        /* f < 0 from x0 upwards: look below x0 for f > 0 */
+        double x = x0, f;
+        st = COUETTE__NOROOT;
+        for (k = 0, step = 0.5; k < 40 && x > -700.0; ++k, step *= 2.0) {
+            x = x0 - step < -700.0 ? -700.0 : x0 - step;
+            f = couette__imp_f(x, r);
+            if (f != f) return r->status != COUETTE_OK ? r->status : COUETTE_ENOCONVERGE;
+            /* positive beyond rounding (f -> 0- as chi -> 0, where its sign is noise) */
+            if (f > 1e-12 * r->s->d) { st = couette__imp_bracket(r, x, f, -0.25, &xa, &fa, &xb, &fb); break; }
+        }
+    }
+    if (st != COUETTE_OK) return st;
+    if (fb == 0) { root->x = xb; root->fx = 0; root->iterations = 0; return COUETTE_OK; }
+    return couette__brent_core(couette__imp_f, r, xa, fa, xb, fb, r->xtol, max_iter, root);
+}
+
+/* Phi(chi -> infinity): T1/T12 - 1 -> 2 mu/(1 + mu^2), a~ -> 0, zeta~ -> (1 - a12)/(1+mu)^2,
+   gamma~ -> 2 (T12/T1)_inf gamma/nu0^2 with nu1/nu2 = nu0 sqrt((mu+chi)/(2 mu)), (III.18n):
+   Phi_inf = 2 d mu/(1 + mu^2) + N~(gamma~_inf, zeta~_inf). Phi_inf <= 0 with no root
+   means chi diverges: the impurity gains energy at every temperature ratio. */
+static double couette__imp_phi_inf(const couette_system *s, double gamma, const couette_options *o, int *neval)
+{
+    couette__gasgam g;
+    double mu = s->mu, mp1 = 1.0 + mu, rinf = (1.0 + mu * mu) / (mp1 * mp1);
+    double nu0 = (1.0 + s->alpha12) / (1.0 + s->alpha22) * (s->d == 3 ? 0.25 * (1.0 + s->omega) * (1.0 + s->omega)
+                                                                     : 0.5 * (1.0 + s->omega));
+    double zinf = (1.0 - s->alpha12) / (mp1 * mp1), ginf = 2.0 * rinf * gamma / (nu0 * nu0);
+    if (couette__gas_eval(s->d, zinf, ginf, o, &g) == COUETTE_EDOMAIN) return NAN;
+    *neval += g.I.neval;
+    return 2.0 * s->d * mu / (1.0 + mu * mu) + g.N;
 }
 
 static int couette__check_system(const couette_system *s)
@@ -2628,6 +2689,10 @@ static int couette__impurity_finish(const couette_system *s, const couette__gasg
        brackets the root and leaves it close to the new point */
     r.mode = COUETTE__FINE; r.xtol = o->root_tol; r.overshoot = 1.05;
     st = couette__imp_root(&r, x0, s0, o->max_iter, &root);
+    if (st == COUETTE__NOROOT) {
+        double pinf = couette__imp_phi_inf(s, gas->gamma, o, &r.neval);
+        return pinf <= 0 ? COUETTE_EDIVERGE : COUETTE_ENOCONVERGE;
+    }
     if (st != COUETTE_OK) return st == COUETTE_EDOMAIN ? COUETTE_ENOCONVERGE : st;
     if (!(r.have_best && r.best.chi == COUETTE_EXP(root.x))) {
         couette__imp_eval(s, gas->gamma, a, COUETTE_EXP(root.x), o, &r.best);
@@ -2707,7 +2772,15 @@ static int couette__gas_at_gamma(int d, double alpha22, double gamma, const coue
     if (st == COUETTE_EDOMAIN) return st;
     if (!(g->D > 0) || !(g->N >= 0)) return COUETTE_ENOSOLUTION;
     a2 = g->N / g->D;
-    if (gamma < 0 && !(couette__gas_slope(g) > 0)) return COUETTE_ENOSOLUTION;
+    if (gamma < 0 && !(couette__gas_slope(g) > 0)) {
+        /* past the turning point, or at it: gamma_min as the solver and couette_a_min
+           return it is a root of the slope to ~root_tol, so the slope a little closer
+           to 0 tells the two apart */
+        couette__gasgam h;
+        double gh = gamma * (1.0 - 16.0 * (o->root_tol + DBL_EPSILON));
+        if (couette__gas_eval(d, zeta, gh, o, &h) == COUETTE_EDOMAIN || !(h.D > 0) || !(couette__gas_slope(&h) > 0))
+            return COUETTE_ENOSOLUTION;
+    }
     *a = COUETTE_SQRT(a2);
     return st;
 }
@@ -2766,66 +2839,54 @@ COUETTE_DEF int couette_impurity_at_gamma(const couette_system *s, double gamma,
     return couette_impurity_at_gamma_opt(s, gamma, 0, out);
 }
 
-/* a^2(gamma) for the minimizer; N/D, +Inf off the branch (D <= 0). */
-typedef struct { int d; double zeta; couette_options o; int neval; } couette__a2ctx;
-
-static double couette__a2_f(double gamma, void *ctx)
+/* N(gamma), whose zero ends the continued branch when a^2 reaches 0 before turning */
+static double couette__gas_n_f(double gamma, void *ctx)
 {
-    couette__a2ctx *c = (couette__a2ctx *)ctx;
-    couette__gasgam g;
-    couette__gas_eval(c->d, c->zeta, gamma, &c->o, &g);
-    c->neval += g.I.neval;
-    return g.D > 0 ? g.N / g.D : HUGE_VAL;
-}
-
-static double couette__n_f(double gamma, void *ctx)
-{
-    couette__a2ctx *c = (couette__a2ctx *)ctx;
-    couette__gasgam g;
-    couette__gas_eval(c->d, c->zeta, gamma, &c->o, &g);
-    c->neval += g.I.neval;
-    return g.N;
+    couette__gasctx *c = (couette__gasctx *)ctx;
+    int st = couette__gas_eval(c->d, c->zeta, gamma, &c->fine, &c->g);
+    c->neval += c->g.I.neval;
+    return st == COUETTE_EDOMAIN ? NAN : c->g.N;
 }
 
 /* End of the continued branch. Walk gamma down from 0 in geometric steps starting at
-   the first-order estimate of N = 0; stop at the first sign change of N (a^2 reaches
-   0: a_min = 0, gamma_min = root of N by Brent) or at the first increase of a^2 (the
-   turning point is then bracketed and located by Brent's minimizer). */
+   half the first-order estimate of N = 0, until a^2 <= 0 (weak inelasticity: a_min = 0,
+   gamma_min = the zero of N, by Brent) or until the point leaves the branch (slope
+   <= 0 or D <= 0): the turning point is then bracketed and located as the root of the
+   slope (couette__turning, the same code the solver uses), unless a^2 crossed 0 before
+   it, which the value there tells. */
 COUETTE_DEF int couette_a_min(int d, double alpha22, double *a_min, double *gamma_min)
 {
-    couette__a2ctx c;
+    couette__gasctx c;
     couette__gasgam g0;
     couette_root root;
-    double gk, gp = 0.0, gpp = 0.0, fk, fp, fpp;
+    double gk, gp = 0.0, f, s, gm;
     int k, st;
     if (!a_min || !gamma_min || couette__check_gas_args(d, alpha22)) return COUETTE_EDOMAIN;
-    c.d = d; c.zeta = 0.5 * (1.0 - alpha22); c.o = couette__opts(0); c.neval = 0;
+    c.d = d; c.zeta = 0.5 * (1.0 - alpha22); c.a2 = 0.0; c.neval = 0;
+    c.fine = couette__opts(0); c.coarse = c.fine; c.coarse.max_levels = 0;
     if (c.zeta == 0.0) { *a_min = 0.0; *gamma_min = 0.0; return COUETTE_OK; }
     couette__gas_at_zero(d, c.zeta, &g0);
-    fp = fpp = g0.N / g0.D;                          /* a_th^2 */
-    gk = 0.5 * g0.N / g0.A;                          /* half way to N = 0 at first order */
-    for (k = 0; k < 200; ++k) {
-        couette__gasgam g;
-        couette__gas_eval(d, c.zeta, gk, &c.o, &g);
-        if (!(g.D > 0)) return COUETTE_ENOCONVERGE;
-        if (g.N <= 0) {
-            st = couette__brent_core(couette__n_f, &c, gk, g.N, gp, gp == 0.0 ? g0.N : 1.0, 0.0, c.o.max_iter, &root);
+    gk = 0.5 * g0.N / g0.A;
+    for (k = 0; k < 200; ++k, gp = gk, gk *= 1.25) {
+        int on = couette__gas_point(&c, gk, 1, &f, &s);     /* f = a^2 (c.a2 = 0) */
+        if (on && f > 0) continue;
+        if (!on) {                                          /* past the turning point */
+            st = couette__turning(&c, gk, gp, &gm);
             if (st != COUETTE_OK) return st;
-            *a_min = 0.0; *gamma_min = root.x;
-            return COUETTE_OK;
+            if (c.g.N > 0) {
+                *a_min = COUETTE_SQRT(c.g.N / c.g.D);
+                *gamma_min = gm;
+                return COUETTE_OK;
+            }
+            gk = gm;                                        /* a^2 crossed 0 first */
         }
-        fk = g.N / g.D;
-        if (fk > fp && k >= 1) {
-            double xm, fm;
-            st = couette__brent_min(couette__a2_f, &c, gk, gpp, c.o.max_iter, &xm, &fm);
-            if (st != COUETTE_OK) return st;
-            *a_min = COUETTE_SQRT(fm); *gamma_min = xm;
-            return COUETTE_OK;
-        }
-        gpp = gp; fpp = fp; gp = gk; fp = fk;
-        gk *= 1.25;
+        st = couette__brent_core(couette__gas_n_f, &c, gk, couette__gas_n_f(gk, &c), gp,
+                                 gp == 0.0 ? g0.N : couette__gas_n_f(gp, &c), 0.0, c.fine.max_iter, &root);
+        if (st != COUETTE_OK) return COUETTE_ENOCONVERGE;
+        *a_min = 0.0;
+        *gamma_min = root.x;
+        return COUETTE_OK;
     }
-    (void)fpp;
     return COUETTE_ENOCONVERGE;
 }
 
