@@ -24,7 +24,8 @@ $(B)/couette-sim: examples/simulate.c $(HDR) $(DHDR) | $(B)
 	$(CC) $(CFLAGS) -std=c99 $(WARN) -o $@ $< $(LDLIBS)
 
 # ---- tests: C99 and C11 with warnings as errors, ASan+UBSan, link tests ----
-TESTS := $(B)/test_c99 $(B)/test_c11 $(B)/test_sanitize $(B)/test_link $(B)/test_static \
+TESTS := $(B)/test_c99 $(B)/test_c11 $(B)/test_sanitize $(B)/test_solver $(B)/test_solver_sanitize_quick \
+         $(B)/test_link $(B)/test_static \
          $(B)/test_simd $(B)/test_dsmc $(B)/test_dsmc_c11_quick $(B)/test_dsmc_sanitize_quick tests/test_cli.sh
 
 $(B)/test_c99: tests/test_couette.c $(HDR) $(TESTHDR) | $(B)
@@ -33,6 +34,13 @@ $(B)/test_c11: tests/test_couette.c $(HDR) $(TESTHDR) | $(B)
 	$(CC) $(CFLAGS) -std=c11 $(WARN) -o $@ $< $(LDLIBS)
 $(B)/test_sanitize: tests/test_couette.c $(HDR) $(TESTHDR) | $(B)
 	$(CC) $(SAN) -std=c99 $(WARN) -o $@ $< $(LDLIBS)
+# the root finders on their whole domain (1e5 round trips; the sanitizer build runs 5e3)
+$(B)/test_solver: tests/test_solver.c tests/solver_data.h tests/check.h $(HDR) | $(B)
+	$(CC) $(CFLAGS) -std=c99 $(WARN) -o $@ $< $(LDLIBS)
+$(B)/test_solver_sanitize: tests/test_solver.c tests/solver_data.h tests/check.h $(HDR) | $(B)
+	$(CC) $(SAN) -O2 -std=c99 $(WARN) -o $@ $< $(LDLIBS)
+$(B)/test_solver_sanitize_quick: $(B)/test_solver_sanitize
+	printf '#!/bin/sh\nexec %s quick\n' "$$(pwd)/$<" > $@ && chmod +x $@
 $(B)/test_link: tests/link_a.c tests/link_b.c $(HDR) | $(B)
 	$(CC) $(CFLAGS) -std=c99 $(WARN) -o $@ tests/link_a.c tests/link_b.c $(LDLIBS)
 $(B)/test_static: tests/static_a.c tests/static_b.c $(HDR) | $(B)
@@ -85,6 +93,7 @@ tables:
 	python3 tests/gen_tables.py
 reference:
 	python3 tests/gen_reference.py > tests/reference_data.h
+	python3 tests/gen_solver_ref.py > tests/solver_data.h
 
 clean:
 	rm -rf $(B)
