@@ -182,8 +182,12 @@ COUETTE_DSMC_DEF int couette_dsmc_profile(const couette_dsmc *sim, int species, 
 /* Instantaneous n, u, T per layer (the fields of the current step; P, q = 0). */
 COUETTE_DSMC_DEF int couette_dsmc_instant(const couette_dsmc *sim, int species, couette_dsmc_cell *out);
 
-/* Bulk measurement. */
-typedef struct { double value, err; int ok; } couette_dsmc_estimate;   /* ok = 0: undefined */
+/* Bulk measurement. value: from all samples; err: its standard error (a jackknife:
+   over the replicas when there are several, else over blocks of batches, see the
+   implementation); ok = 0: undefined; err_ok = 0: the error bar is not trustworthy
+   (a single run whose batches are correlated even in the largest blocks: the error
+   given is a lower bound; run longer or use replicas). */
+typedef struct { double value, err; int ok, err_ok; } couette_dsmc_estimate;
 typedef struct {
     couette_dsmc_estimate a, gamma, chi, n1_n2, u1_minus_u2;
     couette_dsmc_estimate eta1, N1, M1, lambda1, phi1;
@@ -191,10 +195,27 @@ typedef struct {
     couette_dsmc_estimate a_spread, gamma_spread;   /* half range of a(s), gamma(s) in the bulk */
     couette_dsmc_estimate p2_spread, p1_spread;     /* half range of p_i/<p_i> over the bulk's layers */
     double y_lo, y_hi;                              /* the bulk */
-    int layers_used, batches_used;
+    int layers_used, batches_used, replicas;
 } couette_dsmc_bulk;
 COUETTE_DSMC_DEF int couette_dsmc_measure(const couette_dsmc *sim, double bulk_fraction,
                                           couette_dsmc_bulk *out);
+
+/* Replicas: R independent runs of one system, replica i with the seed
+   couette_dsmc_replica_seed(c.seed, i) (replica 0: c.seed itself), pooled into one
+   measurement. A run's samples are a block of couette_dsmc_samples_size(c) doubles
+   (couette_dsmc_samples_get) that can travel between address spaces (MPI, files);
+   couette_dsmc_measure_replicas takes R such blocks, one after the other, and gives
+   the measurement of all of them, with errors from the scatter of the replicas
+   (R >= 2); for R = 1 it equals couette_dsmc_measure of that run, bitwise. The
+   blocks are checked (EFORMAT if they cannot come from configuration c). */
+COUETTE_DSMC_DEF uint64_t couette_dsmc_replica_seed(uint64_t seed, int replica);
+COUETTE_DSMC_DEF size_t couette_dsmc_samples_size(const couette_dsmc_config *c);
+COUETTE_DSMC_DEF int couette_dsmc_samples_get(const couette_dsmc *sim, double *block, size_t n);
+COUETTE_DSMC_DEF int couette_dsmc_measure_replicas(const couette_dsmc_config *c, const double *blocks, int replicas,
+                                                   double bulk_fraction, couette_dsmc_bulk *out);
+/* The profiles of couette_dsmc_profile pooled over R replicas' blocks. */
+COUETTE_DSMC_DEF int couette_dsmc_profile_replicas(const couette_dsmc_config *c, const double *blocks, int replicas,
+                                                   int species, int batch, int group, couette_dsmc_cell *out);
 
 /* Checkpoints: a byte image of the whole state with a format version and a checksum.
    Restoring it and advancing gives bitwise the same results as never stopping (with
@@ -1205,26 +1226,84 @@ COUETTE_DSMC_DEF int couette_dsmc_get_particles(const couette_dsmc *s, int sp, c
    w (the own u, or the gas's for the bulk coefficients):
      P_ij = n m (<v_i v_j> - w_i u_j - u_i w_j + w_i w_j)
      q_i  = (n m/2) <|v-w|^2 (v_i - w_i)>, expanded in the raw moments.
+   The moments come from a source: the simulation's own arrays, or the blocks of R
+   replicas of one system (couette_dsmc_samples_get), restricted to batches [b0, b1)
+   and leaving out replica skip_r or batches [s0, s1) (the jackknife of the errors).
    --------------------------------------------------------------------------------- */
+typedef struct {
+    const couette_dsmc_config *c;
+    double dy, m[3];
+    const couette_dsmc *sim;       /* the simulation's arrays, or */
+    const double *blocks;          /* R blocks of block_n doubles */
+    size_t block_n;
+    int R, skip_r, b0, b1, s0, s1;
+} couette_dsmc__src;
+
+static void couette_dsmc__src_init(couette_dsmc__src *q, const couette_dsmc_config *c, const couette_dsmc *sim,
+                                   const double *blocks, int R)
+{
+    q->c = c;
+    q->dy = c->L / c->layers;
+    q->m[0] = 0.0; q->m[1] = c->mu; q->m[2] = 1.0;
+    q->sim = sim;
+    q->blocks = blocks;
+    q->block_n = (size_t)c->batches * (1 + 2 * ((size_t)c->layers + 1) * COUETTE_DSMC__NSAMP);
+    q->R = R;
+    q->skip_r = -1;
+    q->b0 = 0; q->b1 = c->batches;
+    q->s0 = q->s1 = 0;
+}
+
+static double couette_dsmc__src_count(const couette_dsmc__src *q, int r, int b)
+{
+    return q->sim ? (double)q->sim->samples[b] : q->blocks[(size_t)r * q->block_n + b];
+}
+
+static const double *couette_dsmc__src_moments(const couette_dsmc__src *q, int r, int b, int sp)
+{
+    size_t off = ((size_t)b * 2 + (sp == 2)) * ((size_t)q->c->layers + 1) * COUETTE_DSMC__NSAMP;
+    return q->sim ? COUETTE_DSMC__CPTR(q->sim, q->sim->off_samp, double) + off
+                  : q->blocks + (size_t)r * q->block_n + q->c->batches + off;
+}
+
+/* y of the centre of layer I */
+static double couette_dsmc__src_centre(const couette_dsmc__src *q, int I)
+{
+    return -0.5 * q->c->L + (I + 0.5) * q->dy;
+}
+
 typedef struct {
     double n, u[3], vv[3][3], v2v[2], v2;   /* density, means of v, v v, v^2 v, v^2 */
     double cnt;
 } couette_dsmc__raw;
 
-/* raw means over layers [I0, I1) of a batch (b >= 0) or of all batches (b = -1) */
-static int couette_dsmc__raw_cells(const couette_dsmc *s, int sp, int b, int I0, int I1, couette_dsmc__raw *r)
+/* raw means over layers [I0, I1) of the source's samples */
+static int couette_dsmc__raw_cells(const couette_dsmc__src *src, int sp, int I0, int I1, couette_dsmc__raw *r)
 {
-    const couette_dsmc_config *c = &s->cfg;
-    double q[COUETTE_DSMC__NSAMP];
-    long S = 0, N = sp == 1 ? c->N1 : c->N2;
-    int bb, I, k;
+    const couette_dsmc_config *c = src->c;
+    double q[COUETTE_DSMC__NSAMP], S = 0;
+    long N = sp == 1 ? c->N1 : c->N2;
+    int rr, bb, I, k;
+    /* each batch's sums over the replicas first, in replica order, then added: so that
+       R blocks give bitwise what their element-wise sum (in replica order) gives */
     for (k = 0; k < COUETTE_DSMC__NSAMP; ++k) q[k] = 0;
-    for (bb = b < 0 ? 0 : b; bb <= (b < 0 ? c->batches - 1 : b); ++bb) {
-        const double *base = COUETTE_DSMC__CPTR(s, s->off_samp, double) +
-                             ((size_t)bb * 2 + (sp == 2)) * (c->layers + 1) * COUETTE_DSMC__NSAMP;
-        S += s->samples[bb];
+    for (bb = src->b0; bb < src->b1; ++bb) {
+        if (bb >= src->s0 && bb < src->s1) continue;
+        for (rr = 0; rr < src->R; ++rr)
+            if (rr != src->skip_r) S += couette_dsmc__src_count(src, rr, bb);
         for (I = I0; I < I1; ++I)
-            for (k = 0; k < COUETTE_DSMC__NSAMP; ++k) q[k] += base[(size_t)I * COUETTE_DSMC__NSAMP + k];
+            for (k = 0; k < COUETTE_DSMC__NSAMP; ++k) {
+                double t = 0;
+                int first = 1;
+                for (rr = 0; rr < src->R; ++rr) {
+                    double x;
+                    if (rr == src->skip_r) continue;
+                    x = couette_dsmc__src_moments(src, rr, bb, sp)[(size_t)I * COUETTE_DSMC__NSAMP + k];
+                    t = first ? x : t + x;
+                    first = 0;
+                }
+                q[k] += t;
+            }
     }
     if (S == 0 || q[0] <= 0) return 0;
     r->cnt = q[0];
@@ -1264,34 +1343,42 @@ COUETTE_DSMC_DEF int couette_dsmc_cells(const couette_dsmc *s, int group)
     return (s->cfg.layers + group - 1) / group;
 }
 
-COUETTE_DSMC_DEF int couette_dsmc_profile(const couette_dsmc *s, int sp, int b, int group, couette_dsmc_cell *out)
+static int couette_dsmc__profile_src(couette_dsmc__src *src, int sp, int b, int group, couette_dsmc_cell *out)
 {
-    int nc, ic;
-    if (!s || !out || (sp != 1 && sp != 2) || group < 1 || b >= s->cfg.batches || b < -1) return COUETTE_DSMC_EINVAL;
-    nc = couette_dsmc_cells(s, group);
+    const couette_dsmc_config *c = src->c;
+    int nc, ic, r;
+    double S = 0;
+    if (!out || (sp != 1 && sp != 2) || group < 1 || b >= c->batches || b < -1) return COUETTE_DSMC_EINVAL;
+    if (b >= 0) { src->b0 = b; src->b1 = b + 1; }
+    nc = (c->layers + group - 1) / group;
     for (ic = 0; ic < nc; ++ic) {
-        int I0 = ic * group, I1 = I0 + group > s->cfg.layers ? s->cfg.layers : I0 + group;
-        couette_dsmc__raw r;
+        int I0 = ic * group, I1 = I0 + group > c->layers ? c->layers : I0 + group;
+        couette_dsmc__raw r0;
         couette_dsmc_cell *o = out + ic;
         double P[3][3], q[2], T;
         COUETTE_DSMC_MEMSET(o, 0, sizeof *o);
-        o->y = -0.5 * s->cfg.L + 0.5 * (I0 + I1) * s->dy;
-        if (!couette_dsmc__raw_cells(s, sp, b, I0, I1, &r)) continue;
-        couette_dsmc__central(&r, s->m[sp], r.u, P, q, &T, s->cfg.d);
-        o->n = r.n;
-        o->ux = r.u[0]; o->uy = r.u[1]; o->uz = r.u[2];
+        o->y = -0.5 * c->L + 0.5 * (I0 + I1) * src->dy;
+        if (!couette_dsmc__raw_cells(src, sp, I0, I1, &r0)) continue;
+        couette_dsmc__central(&r0, src->m[sp], r0.u, P, q, &T, c->d);
+        o->n = r0.n;
+        o->ux = r0.u[0]; o->uy = r0.u[1]; o->uz = r0.u[2];
         o->T = T / COUETTE_DSMC__TW;
         o->Pxx = P[0][0] / COUETTE_DSMC__TW; o->Pyy = P[1][1] / COUETTE_DSMC__TW;
-        o->Pzz = s->cfg.d == 3 ? P[2][2] / COUETTE_DSMC__TW : 0.0;
+        o->Pzz = c->d == 3 ? P[2][2] / COUETTE_DSMC__TW : 0.0;
         o->Pxy = P[0][1] / COUETTE_DSMC__TW;
         o->qx = q[0] / COUETTE_DSMC__TW; o->qy = q[1] / COUETTE_DSMC__TW;
     }
-    {
-        long S = 0;
-        int bb;
-        for (bb = b < 0 ? 0 : b; bb <= (b < 0 ? s->cfg.batches - 1 : b); ++bb) S += s->samples[bb];
-        return S > 0 ? COUETTE_DSMC_OK : COUETTE_DSMC_ESTATE;
-    }
+    for (r = 0; r < src->R; ++r)
+        for (ic = src->b0; ic < src->b1; ++ic) S += couette_dsmc__src_count(src, r, ic);
+    return S > 0 ? COUETTE_DSMC_OK : COUETTE_DSMC_ESTATE;
+}
+
+COUETTE_DSMC_DEF int couette_dsmc_profile(const couette_dsmc *s, int sp, int b, int group, couette_dsmc_cell *out)
+{
+    couette_dsmc__src src;
+    if (!s) return COUETTE_DSMC_EINVAL;
+    couette_dsmc__src_init(&src, &s->cfg, s, 0, 1);
+    return couette_dsmc__profile_src(&src, sp, b, group, out);
 }
 
 COUETTE_DSMC_DEF int couette_dsmc_instant(const couette_dsmc *s, int sp, couette_dsmc_cell *out)
@@ -1329,22 +1416,22 @@ typedef struct {
     double n1, T1, T1own, du, nu1, P1[4], q1x, q1y;     /* impurity, about the gas velocity */
 } couette_dsmc__bl;
 
-static int couette_dsmc__bulk_layer(const couette_dsmc *s, int b, int I, int with1, couette_dsmc__bl *o)
+static int couette_dsmc__bulk_layer(const couette_dsmc__src *s, int I, int with1, couette_dsmc__bl *o)
 {
-    const couette_dsmc_config *c = &s->cfg;
+    const couette_dsmc_config *c = s->c;
     couette_dsmc__raw r2, r1;
     double P[3][3], q[2];
     int d = c->d;
-    if (!couette_dsmc__raw_cells(s, 2, b, I, I + 1, &r2)) return 0;
+    if (!couette_dsmc__raw_cells(s, 2, I, I + 1, &r2)) return 0;
     couette_dsmc__central(&r2, 1.0, r2.u, P, q, &o->T2, d);
-    o->y = couette_dsmc__layer_centre(s, I);
+    o->y = couette_dsmc__src_centre(s, I);
     o->n2 = r2.n;
     o->nu2 = r2.n * COUETTE_DSMC_SQRT(2.0 * o->T2);                 /* nu2 = (n2/n2-bar) sqrt(2 T2) */
     o->ux = r2.u[0];
     o->p2 = r2.n * o->T2;
     o->P2xy = P[0][1]; o->q2x = q[0]; o->q2y = q[1];
     if (!with1) return 1;
-    if (!couette_dsmc__raw_cells(s, 1, b, I, I + 1, &r1)) return 0;
+    if (!couette_dsmc__raw_cells(s, 1, I, I + 1, &r1)) return 0;
     {
         double Po[3][3], qo[2], c1 = (1.0 + c->alpha12) / (1.0 + c->alpha22) *
                                      (d == 3 ? 0.25 * (1 + c->omega) * (1 + c->omega) : 0.5 * (1 + c->omega));
@@ -1362,25 +1449,25 @@ static int couette_dsmc__bulk_layer(const couette_dsmc *s, int b, int I, int wit
 
 /* The impurity's quantities need samples of it in every bulk layer (a gas-only run,
    N1 = 0, or a few impurity particles, give the gas's quantities alone). */
-static int couette_dsmc__impurity_everywhere(const couette_dsmc *s, int b, double hb)
+static int couette_dsmc__impurity_everywhere(const couette_dsmc__src *s, double hb)
 {
     couette_dsmc__raw r;
     int I;
-    if (s->cfg.N1 == 0) return 0;
-    for (I = 0; I < s->cfg.layers; ++I)
-        if (COUETTE_DSMC_FABS(couette_dsmc__layer_centre(s, I)) <= hb && !couette_dsmc__raw_cells(s, 1, b, I, I + 1, &r))
+    if (s->c->N1 == 0) return 0;
+    for (I = 0; I < s->c->layers; ++I)
+        if (COUETTE_DSMC_FABS(couette_dsmc__src_centre(s, I)) <= hb && !couette_dsmc__raw_cells(s, 1, I, I + 1, &r))
             return 0;
     return 1;
 }
 
-/* All bulk quantities from batch b (-1: pooled), in four scans over the layers
+/* All bulk quantities from the source's samples, in four scans over the layers
    (no per-layer storage): s(0); the scale of s in the bulk; the degree-4 fits of
    u_2x(s), T_2(s); the coefficients. ok[k] = 0 where undefined (e.g. eta at a = 0). */
-static int couette_dsmc__bulk_values(const couette_dsmc *s, int b, double frac, double *v, int *ok, int *nbulk)
+static int couette_dsmc__bulk_values(const couette_dsmc__src *s, double frac, double *v, int *ok, int *nbulk)
 {
-    const couette_dsmc_config *c = &s->cfg;
+    const couette_dsmc_config *c = s->c;
     const double hb = 0.5 * frac * c->L;
-    int M = c->layers, I, pass, nb = 0, d = c->d, k, with1 = couette_dsmc__impurity_everywhere(s, b, hb);
+    int M = c->layers, I, pass, nb = 0, d = c->d, k, with1 = couette_dsmc__impurity_everywhere(s, hb);
     double s0 = 0, smax = 0, uc[5], Tc[5];
     double Nu[5][6], Nt[5][6];
     double sum[32];
@@ -1394,9 +1481,9 @@ static int couette_dsmc__bulk_values(const couette_dsmc *s, int b, double frac, 
         nb = 0;
         for (I = 0; I < M; ++I) {
             couette_dsmc__bl L;
-            double sc, yc = couette_dsmc__layer_centre(s, I);
+            double sc, yc = couette_dsmc__src_centre(s, I);
             int inbulk = COUETTE_DSMC_FABS(yc) <= hb;
-            if (!couette_dsmc__bulk_layer(s, b, I, with1 && pass == 3 && inbulk, &L)) return COUETTE_DSMC_ESTATE;
+            if (!couette_dsmc__bulk_layer(s, I, with1 && pass == 3 && inbulk, &L)) return COUETTE_DSMC_ESTATE;
             /* s(y) = int_0^y nu2 dy', trapezoid-free: nu2 is constant over a layer */
             if (pass == 0 && yc - 0.5 * s->dy < 0 && yc + 0.5 * s->dy >= 0) s0 = sacc + L.nu2 * (0.5 * s->dy - yc);
             sc = sacc + 0.5 * L.nu2 * s->dy - s0;
@@ -1504,24 +1591,97 @@ static int couette_dsmc__bulk_values(const couette_dsmc *s, int b, double frac, 
     return COUETTE_DSMC_OK;
 }
 
-/* Pooled values, errors by batch means: err = sd(batch values)/sqrt(B). */
-COUETTE_DSMC_DEF int couette_dsmc_measure(const couette_dsmc *s, double frac, couette_dsmc_bulk *out)
+/* ---------------------------------------------------------------------------------
+   Values and errors. The value of every quantity is the pooled one: all samples of all
+   replicas. Its error is a jackknife, the pooled value recomputed with one unit of the
+   data left out: err^2 = (n-1)/n sum_j (theta_j - theta_mean)^2 over the n units. For a
+   plain mean this is the batch-means error; for the ratio estimators (lambda1 =
+   -q.g/g.g, ...) it avoids the bias and the heavy tails of values from single batches.
+   The units are the replicas when there are R >= 2 (independent by construction), and
+   for a single run blocks of consecutive finished batches (see couette_dsmc__errors_run).
+   --------------------------------------------------------------------------------- */
+#define COUETTE_DSMC__LEVELS 7          /* block sizes 1, 2, ..., 64 batches */
+
+/* samples a run takes in batch b (couette_dsmc_advance's rule) */
+static double couette_dsmc__due(const couette_dsmc_config *c, int b)
 {
-    double v[COUETTE_DSMC__NQ], vb[COUETTE_DSMC__NQ], s1[COUETTE_DSMC__NQ], s2[COUETTE_DSMC__NQ];
-    int ok[COUETTE_DSMC__NQ], okb[COUETTE_DSMC__NQ], nok[COUETTE_DSMC__NQ], k, b, st, nb, nbatch = 0;
-    couette_dsmc_estimate *e[COUETTE_DSMC__NQ];
-    if (!s || !out || !(frac > 0 && frac <= 1)) return COUETTE_DSMC_EINVAL;
-    st = couette_dsmc__bulk_values(s, -1, frac, v, ok, &nb);
-    if (st != COUETTE_DSMC_OK) return st;
-    for (k = 0; k < COUETTE_DSMC__NQ; ++k) { s1[k] = s2[k] = 0; nok[k] = 0; }
-    for (b = 0; b < s->cfg.batches; ++b) {
-        int nbb;
-        if (s->samples[b] == 0 || (s->step < s->steps_total && b == (s->step - s->steps_transient) / s->steps_batch))
-            continue;                                         /* empty or unfinished batch */
-        if (couette_dsmc__bulk_values(s, b, frac, vb, okb, &nbb) != COUETTE_DSMC_OK) continue;
-        ++nbatch;
+    long sb = (long)(c->t_average / c->dt / c->batches + 0.5);   /* steps a batch, as init */
+    return (double)(((long)(b + 1) * sb) / c->sample_every - ((long)b * sb) / c->sample_every);
+}
+
+/* batches whose samples are complete: those before the one in progress (a block that
+   is the sum of m runs' blocks has m times the due counts) */
+static int couette_dsmc__finished(const couette_dsmc__src *q, int r)
+{
+    const couette_dsmc_config *c = q->c;
+    double m = couette_dsmc__due(c, 0) > 0 ? couette_dsmc__src_count(q, r, 0) / couette_dsmc__due(c, 0) : 0;
+    int b;
+    if (!(m >= 1) || m != (double)(long)m) return 0;
+    for (b = 0; b < c->batches; ++b)
+        if (couette_dsmc__src_count(q, r, b) != m * couette_dsmc__due(c, b)) break;
+    return b;
+}
+
+/* the jackknife over n units: replicas (blk = 0) or blocks of blk batches in [0, nb) */
+static void couette_dsmc__jackknife(couette_dsmc__src q, double frac, int n, int blk, double *err, int *nerr)
+{
+    double s1[COUETTE_DSMC__NQ], s2[COUETTE_DSMC__NQ], v[COUETTE_DSMC__NQ];
+    int ok[COUETTE_DSMC__NQ], k, j, nb;
+    for (k = 0; k < COUETTE_DSMC__NQ; ++k) { s1[k] = s2[k] = 0; nerr[k] = 0; err[k] = 0; }
+    for (j = 0; j < n; ++j) {
+        if (blk) { q.s0 = j * blk; q.s1 = (j + 1) * blk; }
+        else q.skip_r = j;
+        if (couette_dsmc__bulk_values(&q, frac, v, ok, &nb) != COUETTE_DSMC_OK) continue;
         for (k = 0; k < COUETTE_DSMC__NQ; ++k)
-            if (okb[k]) { s1[k] += vb[k]; s2[k] += vb[k] * vb[k]; ++nok[k]; }
+            if (ok[k]) { s1[k] += v[k]; s2[k] += v[k] * v[k]; ++nerr[k]; }
+    }
+    for (k = 0; k < COUETTE_DSMC__NQ; ++k) {
+        double m, var;
+        if (nerr[k] < 2) continue;
+        m = s1[k] / nerr[k];
+        var = (s2[k] - nerr[k] * m * m) * (nerr[k] - 1) / nerr[k];
+        err[k] = var > 0 ? COUETTE_DSMC_SQRT(var) : 0.0;
+    }
+}
+
+/* Single run: the jackknife over blocks of 2^k finished batches, k = 0, 1, ... while at
+   least 4 blocks remain, err_k for each level in lev (nlev levels) */
+static int couette_dsmc__levels(const couette_dsmc__src *src, double frac, double lev[][COUETTE_DSMC__NQ],
+                                int nlev_ok[][COUETTE_DSMC__NQ])
+{
+    couette_dsmc__src q = *src;
+    int nb = couette_dsmc__finished(src, 0), k;
+    q.b0 = 0; q.b1 = nb;
+    for (k = 0; k < COUETTE_DSMC__LEVELS && (nb >> k) >= 4; ++k)
+        couette_dsmc__jackknife(q, frac, nb >> k, 1 << k, lev[k], nlev_ok[k]);
+    return k;
+}
+
+/* Single-run errors from the levels err_k of couette_dsmc__levels (policy below). */
+static void couette_dsmc__errors_run(const couette_dsmc__src *src, double frac, double *err, int *err_ok)
+{
+    double lev[COUETTE_DSMC__LEVELS][COUETTE_DSMC__NQ];
+    int nok[COUETTE_DSMC__LEVELS][COUETTE_DSMC__NQ], K = couette_dsmc__levels(src, frac, lev, nok), k;
+    for (k = 0; k < COUETTE_DSMC__NQ; ++k) {
+        err[k] = K > 0 ? lev[0][k] : 0.0;
+        err_ok[k] = 0;
+    }
+}
+
+static int couette_dsmc__measure_src(const couette_dsmc__src *src, double frac, couette_dsmc_bulk *out)
+{
+    double v[COUETTE_DSMC__NQ], err[COUETTE_DSMC__NQ];
+    int ok[COUETTE_DSMC__NQ], eok[COUETTE_DSMC__NQ], k, st, nb;
+    couette_dsmc_estimate *e[COUETTE_DSMC__NQ];
+    if (!(frac > 0 && frac <= 1)) return COUETTE_DSMC_EINVAL;
+    st = couette_dsmc__bulk_values(src, frac, v, ok, &nb);
+    if (st != COUETTE_DSMC_OK) return st;
+    if (src->R >= 2) {
+        int nerr[COUETTE_DSMC__NQ];
+        couette_dsmc__jackknife(*src, frac, src->R, 0, err, nerr);
+        for (k = 0; k < COUETTE_DSMC__NQ; ++k) eok[k] = nerr[k] == src->R;
+    } else {
+        couette_dsmc__errors_run(src, frac, err, eok);
     }
     e[COUETTE_DSMC__A] = &out->a; e[COUETTE_DSMC__GAMMA] = &out->gamma; e[COUETTE_DSMC__CHI] = &out->chi;
     e[COUETTE_DSMC__N1N2] = &out->n1_n2; e[COUETTE_DSMC__DU] = &out->u1_minus_u2;
@@ -1533,18 +1693,110 @@ COUETTE_DSMC_DEF int couette_dsmc_measure(const couette_dsmc *s, double frac, co
     for (k = 0; k < COUETTE_DSMC__NQ; ++k) {
         e[k]->value = ok[k] ? v[k] : 0.0;
         e[k]->ok = ok[k];
-        if (ok[k] && nok[k] >= 2) {
-            double m = s1[k] / nok[k], var = (s2[k] - nok[k] * m * m) / (nok[k] - 1);
-            e[k]->err = var > 0 ? COUETTE_DSMC_SQRT(var / nok[k]) : 0.0;
-        } else {
-            e[k]->err = 0.0;
+        e[k]->err = ok[k] ? err[k] : 0.0;
+        e[k]->err_ok = ok[k] && eok[k];
+    }
+    out->y_lo = -0.5 * frac * src->c->L;
+    out->y_hi = 0.5 * frac * src->c->L;
+    out->layers_used = nb;
+    out->batches_used = src->R >= 2 ? src->R * src->c->batches : couette_dsmc__finished(src, 0);
+    out->replicas = src->R;
+    return COUETTE_DSMC_OK;
+}
+
+COUETTE_DSMC_DEF int couette_dsmc_measure(const couette_dsmc *s, double frac, couette_dsmc_bulk *out)
+{
+    couette_dsmc__src src;
+    if (!s || !out) return COUETTE_DSMC_EINVAL;
+    couette_dsmc__src_init(&src, &s->cfg, s, 0, 1);
+    return couette_dsmc__measure_src(&src, frac, out);
+}
+
+/* ---------------------------------------------------------------------------------
+   Replicas. Replica i of a set is the system with the seed couette_dsmc_replica_seed
+   (seed, i): replica 0 is the run with `seed` itself, the others are splitmix64
+   images of (seed, i), so that the set is fixed by seed and R alone and a set of R
+   contains every smaller one. Their samples pool by addition; the exported block is
+   the sample count of every batch followed by the moment sums, in the layout of the
+   simulation's own arrays: [batches] counts, then [batch][species 1, 2][layers + 1]
+   [NSAMP] sums, doubles.
+   --------------------------------------------------------------------------------- */
+COUETTE_DSMC_DEF uint64_t couette_dsmc_replica_seed(uint64_t seed, int replica)
+{
+    uint64_t z;
+    if (replica <= 0) return seed;
+    z = seed + 0x9e3779b97f4a7c15ULL * (uint64_t)replica;
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+    return z ^ (z >> 31);
+}
+
+COUETTE_DSMC_DEF size_t couette_dsmc_samples_size(const couette_dsmc_config *c)
+{
+    if (couette_dsmc_config_check(c, 0, 0) != COUETTE_DSMC_OK) return 0;
+    return (size_t)c->batches * (1 + 2 * ((size_t)c->layers + 1) * COUETTE_DSMC__NSAMP);
+}
+
+COUETTE_DSMC_DEF int couette_dsmc_samples_get(const couette_dsmc *s, double *block, size_t n)
+{
+    size_t need, m;
+    int b;
+    if (!s || !block) return COUETTE_DSMC_EINVAL;
+    need = couette_dsmc_samples_size(&s->cfg);
+    if (n < need) return COUETTE_DSMC_ENOMEM;
+    for (b = 0; b < s->cfg.batches; ++b) block[b] = (double)s->samples[b];
+    m = need - (size_t)s->cfg.batches;
+    COUETTE_DSMC_MEMCPY(block + s->cfg.batches, COUETTE_DSMC__CPTR(s, s->off_samp, double), m * sizeof(double));
+    return COUETTE_DSMC_OK;
+}
+
+/* blocks from outside (another process, a file) are checked: counts whole numbers
+   (a block may be the sum of several runs' blocks), sums finite, the y = +L/2 slots
+   empty */
+static int couette_dsmc__check_blocks(const couette_dsmc_config *c, const double *blocks, int R)
+{
+    size_t n = couette_dsmc_samples_size(c), i, per = 2 * ((size_t)c->layers + 1) * COUETTE_DSMC__NSAMP;
+    int r, b;
+    for (r = 0; r < R; ++r) {
+        const double *q = blocks + (size_t)r * n;
+        for (b = 0; b < c->batches; ++b)
+            if (!(q[b] >= 0 && q[b] <= 1e15 && q[b] == (double)(long)q[b])) return COUETTE_DSMC_EFORMAT;
+        for (i = (size_t)c->batches; i < n; ++i)
+            if (!COUETTE_DSMC__FINITE(q[i])) return COUETTE_DSMC_EFORMAT;
+        for (b = 0; b < c->batches; ++b) {
+            const double *m = q + c->batches + (size_t)b * per;
+            size_t k;
+            for (k = 0; k < COUETTE_DSMC__NSAMP; ++k)
+                if (m[(size_t)c->layers * COUETTE_DSMC__NSAMP + k] != 0 ||
+                    m[per / 2 + (size_t)c->layers * COUETTE_DSMC__NSAMP + k] != 0)
+                    return COUETTE_DSMC_EFORMAT;
         }
     }
-    out->y_lo = -0.5 * frac * s->cfg.L;
-    out->y_hi = 0.5 * frac * s->cfg.L;
-    out->layers_used = nb;
-    out->batches_used = nbatch;
     return COUETTE_DSMC_OK;
+}
+
+COUETTE_DSMC_DEF int couette_dsmc_measure_replicas(const couette_dsmc_config *c, const double *blocks, int R,
+                                                   double frac, couette_dsmc_bulk *out)
+{
+    couette_dsmc__src src;
+    int st;
+    if (!c || !blocks || !out || R < 1 || couette_dsmc_config_check(c, 0, 0) != COUETTE_DSMC_OK) return COUETTE_DSMC_EINVAL;
+    st = couette_dsmc__check_blocks(c, blocks, R);
+    if (st != COUETTE_DSMC_OK) return st;
+    couette_dsmc__src_init(&src, c, 0, blocks, R);
+    return couette_dsmc__measure_src(&src, frac, out);
+}
+
+COUETTE_DSMC_DEF int couette_dsmc_profile_replicas(const couette_dsmc_config *c, const double *blocks, int R,
+                                                   int species, int batch, int group, couette_dsmc_cell *out)
+{
+    couette_dsmc__src src;
+    int st;
+    if (!c || !blocks || R < 1 || couette_dsmc_config_check(c, 0, 0) != COUETTE_DSMC_OK) return COUETTE_DSMC_EINVAL;
+    st = couette_dsmc__check_blocks(c, blocks, R);
+    if (st != COUETTE_DSMC_OK) return st;
+    couette_dsmc__src_init(&src, c, 0, blocks, R);
+    return couette_dsmc__profile_src(&src, species, batch, group, out);
 }
 
 /* ---------------------------------------------------------------------------------

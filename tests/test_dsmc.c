@@ -694,6 +694,93 @@ static void test_boltzmann_determinism(void)
     }
 }
 
+/* Replicas: R = 1 through the blocks is the run itself, bitwise; R blocks pool to
+   bitwise what their element-wise sum gives; the errors of R >= 2 are the jackknife
+   over replicas, here recomputed from leave-one-out calls; hostile blocks refused. */
+static const couette_dsmc_estimate *est(const couette_dsmc_bulk *b, int k)
+{
+    const couette_dsmc_estimate *e[] = {&b->a, &b->gamma, &b->chi, &b->n1_n2, &b->u1_minus_u2, &b->eta1, &b->N1,
+                                        &b->M1, &b->lambda1, &b->phi1, &b->eta, &b->lambda, &b->phi,
+                                        &b->a_spread, &b->gamma_spread, &b->p2_spread, &b->p1_spread};
+    return e[k];
+}
+#define NEST 17
+
+static void test_replicas(void)
+{
+    enum { R = 3 };
+    couette_dsmc_config c;
+    couette_dsmc_bulk b1, bb, bs, bj;
+    size_t n;
+    double *blk, *sum, *two;
+    int r, k, same1 = 1, samesum = 1, jack = 1, seeds = 1;
+    g_group = "replicas";
+    couette_dsmc_config_default(&c);
+    c.N2 = c.N1 = 4000; c.L = 2; c.layers = 40; c.t_transient = 1; c.t_average = 2; c.batches = 8;
+    n = couette_dsmc_samples_size(&c);
+    blk = malloc(sizeof(double) * n * R); sum = malloc(sizeof(double) * n); two = malloc(sizeof(double) * n * (R - 1));
+    CHECK(n > 0 && blk && sum && two, "samples size %zu", n);
+    if (!blk || !sum || !two) return;
+    CHECK(couette_dsmc_replica_seed(c.seed, 0) == c.seed, "replica 0 is the run with the seed itself");
+    for (r = 0; r < R; ++r) {
+        couette_dsmc_config cr = c;
+        couette_dsmc *s;
+        void *mem;
+        cr.seed = couette_dsmc_replica_seed(c.seed, r);
+        if (r > 0 && (cr.seed == c.seed || cr.seed == couette_dsmc_replica_seed(c.seed, r - 1))) seeds = 0;
+        s = make(&cr, &mem);
+        if (!s) { CHECK(0, "init"); return; }
+        run_all(s);
+        CHECK(couette_dsmc_samples_get(s, blk + n * r, n) == COUETTE_DSMC_OK, "samples_get");
+        CHECK(couette_dsmc_samples_get(s, blk + n * r, n - 1) == COUETTE_DSMC_ENOMEM, "samples_get, short buffer");
+        if (r == 0) {
+            couette_dsmc_measure(s, 0.5, &b1);
+            couette_dsmc_measure_replicas(&c, blk, 1, 0.5, &bb);
+            for (k = 0; k < NEST; ++k)
+                if (memcmp(est(&b1, k), est(&bb, k), sizeof(couette_dsmc_estimate)) != 0) same1 = 0;
+        }
+        free(mem);
+    }
+    CHECK(seeds, "replica seeds distinct");
+    CHECK(same1, "R = 1: the measurement from the block is the run's own, bitwise (values, errors, flags)");
+    for (k = 0; (size_t)k < n; ++k) sum[k] = blk[k] + blk[n + k] + blk[2 * n + k];
+    CHECK(couette_dsmc_measure_replicas(&c, blk, R, 0.5, &bb) == COUETTE_DSMC_OK &&
+          couette_dsmc_measure_replicas(&c, sum, 1, 0.5, &bs) == COUETTE_DSMC_OK, "measure");
+    for (k = 0; k < NEST; ++k)
+        if (est(&bb, k)->ok != est(&bs, k)->ok || est(&bb, k)->value != est(&bs, k)->value) samesum = 0;
+    CHECK(samesum, "R blocks pool bitwise to their sum");
+    CHECK(bb.replicas == R && bb.chi.err > 0 && bb.chi.err_ok, "replica errors: %g (%d)", bb.chi.err, bb.chi.err_ok);
+    {   /* jackknife over replicas, from the public API */
+        double s1[NEST], s2[NEST];
+        for (k = 0; k < NEST; ++k) s1[k] = s2[k] = 0;
+        for (r = 0; r < R; ++r) {
+            int j, m = 0;
+            for (j = 0; j < R; ++j)
+                if (j != r) memcpy(two + n * m++, blk + n * j, sizeof(double) * n);
+            couette_dsmc_measure_replicas(&c, two, R - 1, 0.5, &bj);
+            for (k = 0; k < NEST; ++k) { s1[k] += est(&bj, k)->value; s2[k] += est(&bj, k)->value * est(&bj, k)->value; }
+        }
+        for (k = 0; k < NEST; ++k) {
+            double m = s1[k] / R, e = sqrt((s2[k] - R * m * m) * (R - 1) / R);
+            if (est(&bb, k)->ok && !(fabs(e - est(&bb, k)->err) <= 1e-9 * e + 1e-15)) jack = 0;
+        }
+        CHECK(jack, "R >= 2 errors are the jackknife over replicas");
+    }
+    {   /* blocks that cannot come from this configuration */
+        double keep = blk[0];
+        blk[0] = -1;     CHECK(couette_dsmc_measure_replicas(&c, blk, R, 0.5, &bb) == COUETTE_DSMC_EFORMAT, "negative count");
+        blk[0] = 0.5;    CHECK(couette_dsmc_measure_replicas(&c, blk, R, 0.5, &bb) == COUETTE_DSMC_EFORMAT, "fractional count");
+        blk[0] = keep;
+        keep = blk[n + c.batches + 5];
+        blk[n + c.batches + 5] = NAN;
+        CHECK(couette_dsmc_measure_replicas(&c, blk, R, 0.5, &bb) == COUETTE_DSMC_EFORMAT, "NaN moment");
+        blk[n + c.batches + 5] = keep;
+        CHECK(couette_dsmc_measure_replicas(&c, blk, 0, 0.5, &bb) == COUETTE_DSMC_EINVAL, "R = 0");
+        CHECK(couette_dsmc_measure_replicas(&c, blk, R, 0.5, &bb) == COUETTE_DSMC_OK, "restored");
+    }
+    free(blk); free(sum); free(two);
+}
+
 int main(int argc, char **argv)
 {
     g_quick = argc > 1 && !strcmp(argv[1], "quick");
@@ -706,6 +793,7 @@ int main(int argc, char **argv)
     test_haff();
     test_determinism_and_checkpoints();
     test_user_rng();
+    test_replicas();
     test_theory();
     test_boltzmann_rule();
     test_boltzmann_collisions();
