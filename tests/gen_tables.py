@@ -155,13 +155,24 @@ def emit_nodes():
         g = exp(-xi)
         t = exp(xi - g)
         rows.append((float(t), float(t * (1 + g))))
-    body = ",\n".join("  {%s, %s}" % (a.hex(), b.hex()) for a, b in rows)
+    body = ",\n".join("  {%s, %s}" % (cdouble(a), cdouble(b)) for a, b in rows)
     return ("#define COUETTE__XI_TABLE_N %d\n"
             "static const double couette__xi_nodes[%d][2] = {\n%s\n};\n" % (XI_COUNT, XI_COUNT, body))
 
 
+def cdouble(v):
+    """A C literal for the double v: Python's repr, the shortest decimal that rounds
+    back to v (at most 17 significant digits, so an IEC 60559 compiler converts it
+    exactly, C Annex F.5); hex floats would be exact too but need C++17."""
+    v = float(v)
+    r = repr(v)
+    if float(r) != v or r in ("inf", "-inf", "nan"):
+        raise RuntimeError("no exact decimal literal for %r" % v)
+    return r
+
+
 def cdoubles(vals, indent="    "):
-    items = [float(v).hex() for v in vals]
+    items = [cdouble(v) for v in vals]
     lines = []
     for i in range(0, len(items), 3):
         lines.append(indent + ", ".join(items[i:i + 3]))
@@ -195,7 +206,9 @@ def emit_pieces(name, pcs, nmax=None):
 def generate(log):
     out = []
     out.append("/* BEGIN GENERATED TABLES -- written by tests/gen_tables.py; do not edit by hand.\n"
-               "   Chebyshev series c_0..c_n (c_0 not halved): f = sum c_k T_k(s), s in [-1,1]. */\n")
+               "   Chebyshev series c_0..c_n (c_0 not halved): f = sum c_k T_k(s), s in [-1,1].\n"
+               "   Doubles as the shortest decimals that round-trip (<= 17 digits, so converted\n"
+               "   exactly), not hex floats: C++ before C++17 has none. */\n")
     # kernels: monomial coefficients in s, all padded to NK (Estrin evaluation)
     cx = fit(lambda s: kx(s * U0), -1, 1, "Kasym X", log, True)
     cy = fit(lambda s: ky(s * U0), -1, 1, "Kasym Y", log, True)
