@@ -1,6 +1,9 @@
 # couette: make | make test | make bench | make demo | make figures    (see README.md)
 CC      ?= cc
 CFLAGS  ?= -O2
+CXX     ?= g++
+CLANGXX ?= clang++
+CXXFLAGS ?= $(CFLAGS)
 LDLIBS  := -lm
 WARN    := -Wall -Wextra -Werror -pedantic
 SAN     := -O1 -g -fno-omit-frame-pointer -fsanitize=address,undefined -fno-sanitize-recover=all
@@ -25,7 +28,8 @@ $(B)/couette-sim: examples/simulate.c $(HDR) $(DHDR) | $(B)
 
 # ---- tests: C99 and C11 with warnings as errors, ASan+UBSan, link tests ----
 TESTS := $(B)/test_c99 $(B)/test_c11 $(B)/test_sanitize $(B)/test_link $(B)/test_static \
-         $(B)/test_simd $(B)/test_dsmc $(B)/test_dsmc_c11_quick $(B)/test_dsmc_sanitize_quick tests/test_cli.sh
+         $(B)/test_simd $(B)/test_cpp11 $(B)/test_cpp11_clang $(B)/test_cpp17_clang \
+         $(B)/test_dsmc $(B)/test_dsmc_c11_quick $(B)/test_dsmc_sanitize_quick tests/test_cli.sh
 
 $(B)/test_c99: tests/test_couette.c $(HDR) $(TESTHDR) | $(B)
 	$(CC) $(CFLAGS) -std=c99 $(WARN) -o $@ $< $(LDLIBS)
@@ -42,6 +46,28 @@ $(B)/test_static: tests/static_a.c tests/static_b.c $(HDR) | $(B)
 $(B)/test_simd: tests/simd_a.c tests/simd_b.c tests/simd_run.h $(DHDR) | $(B)
 	$(CC) $(CFLAGS) -std=c99 $(WARN) -o $@ tests/simd_a.c tests/simd_b.c $(LDLIBS)
 
+# C++ hosts: both headers as C++ (their _STATIC copy) against the C copy of
+# tests/cpp_ref.c, bitwise; $(CXX) at C++11, $(CLANGXX) at C++11 and C++17
+CPPTEST := tests/test_cpp.cpp tests/cpp_cases.h tests/check.h $(B)/cpp_ref.o $(HDR) $(DHDR)
+$(B)/cpp_ref.o: tests/cpp_ref.c tests/cpp_cases.h $(HDR) $(DHDR) | $(B)
+	$(CC) $(CFLAGS) -std=c99 $(WARN) -c -o $@ $<
+$(B)/test_cpp11: $(CPPTEST)
+	$(CXX) $(CXXFLAGS) -std=c++11 $(WARN) -o $@ $< $(B)/cpp_ref.o $(LDLIBS)
+$(B)/test_cpp11_clang: $(CPPTEST)
+	$(CLANGXX) $(CXXFLAGS) -std=c++11 $(WARN) -o $@ $< $(B)/cpp_ref.o $(LDLIBS)
+$(B)/test_cpp17_clang: $(CPPTEST)
+	$(CLANGXX) $(CXXFLAGS) -std=c++17 $(WARN) -o $@ $< $(B)/cpp_ref.o $(LDLIBS)
+# compile-only, both compilers, C++11 to C++20: the headers alone (declarations, and
+# the extern implementation) and the test unit (the _STATIC implementation)
+$(B)/cpp_syntax.ok: tests/cpp_headers.cpp tests/test_cpp.cpp tests/cpp_cases.h tests/check.h $(HDR) $(DHDR) | $(B)
+	@for cxx in "$(CXX)" "$(CLANGXX)"; do for std in c++11 c++14 c++17 c++20; do \
+	    echo "$$cxx -std=$$std $(WARN) -fsyntax-only: headers, extern and static implementation"; \
+	    $$cxx -std=$$std $(WARN) -fsyntax-only tests/cpp_headers.cpp && \
+	    $$cxx -std=$$std $(WARN) -fsyntax-only -DCOUETTE_IMPLEMENTATION -DCOUETTE_DSMC_IMPLEMENTATION \
+	        tests/cpp_headers.cpp && \
+	    $$cxx -std=$$std $(WARN) -fsyntax-only tests/test_cpp.cpp || exit 1; done; done
+	touch $@
+
 # the DSMC physics runs take a minute; the C11 and sanitizer builds run them smaller
 $(B)/test_dsmc: tests/test_dsmc.c tests/check.h $(HDR) $(DHDR) | $(B)
 	$(CC) $(CFLAGS) -std=c99 $(WARN) -o $@ $< $(LDLIBS)
@@ -54,7 +80,7 @@ $(B)/test_dsmc_c11_quick: $(B)/test_dsmc_c11
 $(B)/test_dsmc_sanitize_quick: $(B)/test_dsmc_sanitize
 	printf '#!/bin/sh\nexec %s quick\n' "$$(pwd)/$<" > $@ && chmod +x $@
 
-test: $(TESTS) $(B)/couette-sim
+test: $(B)/cpp_syntax.ok $(TESTS) $(B)/couette-sim
 	@sh tests/run_all.sh $(TESTS)
 
 # ---- the paper's figures (gnuplot-nox; FIGURES_QUICK=1 for the few-minute version) ----
