@@ -13,8 +13,9 @@
 
      and include "couette.h" without the macro everywhere else. Define COUETTE_STATIC
      as well to give every function static linkage (private copy per file). C99, libm
-     only. The library keeps no global mutable state, allocates nothing, never prints
-     and never exits: it is thread-safe and reentrant.
+     only; compiles as C++11 and later too, with the same results. The library keeps
+     no global mutable state, allocates nothing, never prints and never exits: it is
+     thread-safe and reentrant.
 
    WHAT IT COMPUTES (d = 2 disks, d = 3 spheres)
      host gas   zeta* = (1 - alpha22)/2, the threshold shear rate a_th (III.15), the

@@ -9,10 +9,11 @@
      stb style. In exactly ONE C file:
          #define COUETTE_DSMC_IMPLEMENTATION
          #include "couette_dsmc.h"
-     (COUETTE_DSMC_STATIC for private copies). C99 + libm. No globals, no printing, no
-     allocation: the caller owns the memory. On x86-64 (SSE2) the particle loop takes
-     two particles at a time; COUETTE_DSMC_NO_SIMD selects the scalar loop, which gives
-     bitwise the same results.
+     (COUETTE_DSMC_STATIC for private copies). C99 + libm; also C++11 and later, with
+     the same results. No globals, no printing, no allocation: the caller owns the
+     memory. On x86-64 (SSE2) the particle loop takes two particles at a time;
+     COUETTE_DSMC_NO_SIMD selects the scalar loop, which gives bitwise the same
+     results.
 
          couette_dsmc_config c;
          couette_dsmc_config_default(&c);           the paper's Fig. 3 system
