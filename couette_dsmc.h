@@ -301,6 +301,7 @@ typedef struct {               /* read for every particle: 40 bytes */
 } couette_dsmc__lay;
 typedef struct {               /* read at relaxations only */
     double rx, ry, rz, sr;     /* reference Maxwellian: centre u_i2, sqrt(T_i2/m_i) */
+    double ux, uy, uz, fh;     /* u_i and exp(-zeta_i2 dt/4): the drag over half a step */
 } couette_dsmc__ref;
 
 /* The whole state; followed, in the same memory block, by the arrays at the given
@@ -618,6 +619,8 @@ static void couette_dsmc__fields(couette_dsmc *s)
         g[I].gx = (1.0 - g[I].f) * u2[0]; g[I].gy = (1.0 - g[I].f) * u2[1]; g[I].gz = (1.0 - g[I].f) * u2[2];
         g[I].lam = nu * dt;
         gr[I].rx = u2[0]; gr[I].ry = u2[1]; gr[I].rz = u2[2];
+        gr[I].ux = u2[0]; gr[I].uy = u2[1]; gr[I].uz = u2[2];
+        gr[I].fh = COUETTE_DSMC_EXP(-0.25 * zeta * dt);
         /* the centre u2 is estimated from N2 particles: its variance T2/N2 (per
            component) is taken off the draw, so that relaxation conserves the expected
            energy exactly; without this it heats at a relative rate nu2/N2 per layer */
@@ -639,6 +642,8 @@ static void couette_dsmc__fields(couette_dsmc *s)
         im[I].f = COUETTE_DSMC_EXP(-0.5 * zeta * dt);
         im[I].gx = (1.0 - im[I].f) * u1[0]; im[I].gy = (1.0 - im[I].f) * u1[1]; im[I].gz = (1.0 - im[I].f) * u1[2];
         im[I].lam = nu * dt;
+        ir[I].ux = u1[0]; ir[I].uy = u1[1]; ir[I].uz = u1[2];
+        ir[I].fh = COUETTE_DSMC_EXP(-0.25 * zeta * dt);
         ir[I].rx = (mu * u1[0] + u2[0]) / (1.0 + mu);
         ir[I].ry = (mu * u1[1] + u2[1]) / (1.0 + mu);
         ir[I].rz = (mu * u1[2] + u2[2]) / (1.0 + mu);
@@ -663,21 +668,37 @@ static void couette_dsmc__fields(couette_dsmc *s)
    during the step stops at the wall at t_hit, is re-emitted with
    v_x = +-U/2 + N(0, T_w/m), v_z = N(0, T_w/m), v_y = -+ sqrt(-2 (T_w/m) ln u)
    (Rayleigh, the flux-weighted normal law), and flies the remaining dt - t_hit.
-   Periodic boundaries wrap y instead.
+   Periodic boundaries wrap y instead. mid, if given, receives the state (y, v) at
+   the middle of the flight, dt/2, where the sampled moments are taken (see the pass).
    --------------------------------------------------------------------------------- */
-static double couette_dsmc__wall(couette_dsmc *s, int sp, double y0, double *vx, double *vy, double *vz)
+static double couette_dsmc__clamp(double y, double h)
+{
+    return y > h ? h : (y < -h ? -h : y);
+}
+
+static double couette_dsmc__wall(couette_dsmc *s, int sp, double y0, double *vx, double *vy, double *vz, double *mid)
 {
     const couette_dsmc_config *c = &s->cfg;
-    double h = 0.5 * c->L, left = c->dt, sig = COUETTE_DSMC_SQRT(COUETTE_DSMC__TW / s->m[sp]), y = y0 + *vy * left;
-    int k;
+    double h = 0.5 * c->L, left = c->dt, half = 0.5 * c->dt, sig = COUETTE_DSMC_SQRT(COUETTE_DSMC__TW / s->m[sp]);
+    double y = y0 + *vy * left;
+    int k, have_mid = !mid;
     if (c->boundary == COUETTE_DSMC_PERIODIC) {
+        if (mid) {
+            double ym = y0 + *vy * half;
+            ym -= c->L * floor((ym + h) / c->L);
+            mid[0] = couette_dsmc__clamp(ym, h); mid[1] = *vx; mid[2] = *vy; mid[3] = *vz;
+        }
         y -= c->L * floor((y + h) / c->L);
-        return y < -h ? -h : (y > h ? h : y);
+        return couette_dsmc__clamp(y, h);
     }
     for (k = 0; k < 16 && (y > h || y < -h); ++k) {
-        double wall = y > h ? h : -h, tw = (wall - y0) / *vy;
+        double wall = y > h ? h : -h, tw = (wall - y0) / *vy, t0 = c->dt - left;
         if (!(tw >= 0)) tw = 0;
         if (tw > left) tw = left;
+        if (!have_mid && t0 + tw >= half) {          /* dt/2 falls before this hit */
+            mid[0] = couette_dsmc__clamp(y0 + *vy * (half - t0), h); mid[1] = *vx; mid[2] = *vy; mid[3] = *vz;
+            have_mid = 1;
+        }
         left -= tw;
         *vx = (wall > 0 ? 0.5 : -0.5) * c->U + sig * couette_dsmc__normal(s);
         if (c->d == 3) *vz = sig * couette_dsmc__normal(s);
@@ -686,7 +707,10 @@ static double couette_dsmc__wall(couette_dsmc *s, int sp, double y0, double *vx,
         y0 = wall;
         y = wall + *vy * left;
     }
-    return y > h ? h : (y < -h ? -h : y);
+    if (!have_mid) {                                 /* dt/2 falls in the last segment */
+        mid[0] = couette_dsmc__clamp(y0 + *vy * (half - (c->dt - left)), h); mid[1] = *vx; mid[2] = *vy; mid[3] = *vz;
+    }
+    return couette_dsmc__clamp(y, h);
 }
 
 /* y of the centre of layer I */
@@ -711,17 +735,22 @@ static int couette_dsmc__layer(const couette_dsmc *s, double y)
 #define COUETTE_DSMC__HOT_INLINE inline
 #endif
 
+/* A relaxation happens at a time uniformly spread over the step (nu dt << 1): the new
+   velocity is dragged over the rest of it, dt/2 on average, not over the whole step as
+   the other particles are (that would be first order in dt: the relaxed particles too
+   cold by zeta dt/2, relative). */
 static COUETTE_DSMC__COLD void couette_dsmc__relax(couette_dsmc *s, int sp, int I, double *x, double *v, double *w)
 {
     const couette_dsmc__ref *R = COUETTE_DSMC__PTR(s, s->off_ref[sp], couette_dsmc__ref) + I;
-    *x = R->rx + R->sr * couette_dsmc__normal(s);
-    *v = R->ry + R->sr * couette_dsmc__normal(s);
-    if (s->cfg.d == 3) *w = R->rz + R->sr * couette_dsmc__normal(s);
+    *x = R->ux + R->fh * (R->rx + R->sr * couette_dsmc__normal(s) - R->ux);
+    *v = R->uy + R->fh * (R->ry + R->sr * couette_dsmc__normal(s) - R->uy);
+    if (s->cfg.d == 3) *w = R->uz + R->fh * (R->rz + R->sr * couette_dsmc__normal(s) - R->uz);
 }
 
-static COUETTE_DSMC__COLD double couette_dsmc__wall_cold(couette_dsmc *s, int sp, double y0, double *x, double *v, double *w)
+static COUETTE_DSMC__COLD double couette_dsmc__wall_cold(couette_dsmc *s, int sp, double y0, double *x, double *v, double *w,
+                                                         double *mid)
 {
-    return couette_dsmc__wall(s, sp, y0, x, v, w);
+    return couette_dsmc__wall(s, sp, y0, x, v, w, mid);
 }
 
 /* one particle's contribution to the sampled moments of its layer:
@@ -746,23 +775,36 @@ static COUETTE_DSMC__HOT_INLINE void couette_dsmc__sample_add(double *q, double 
    E ~ Exp(1); that particle relaxes, the sum restarts and a new E is drawn. So
    random numbers are needed only at the ~nu dt N relaxations, not per particle.
    Layer arrays have M + 1 entries so that y = +L/2 needs no clamping.
+   The step is relaxation and drag (C), then a flight (F); the fields of C come from
+   the state it acts on. Repeated, (F C)^n = F_{1/2} (F_{1/2} C F_{1/2})^n F_{-1/2}: the
+   states at the middle of each flight are those of the symmetric (Strang) splitting,
+   whose error is O(dt^2), while those at the end of a flight, half a flight later,
+   carry an O(dt) error (measured: +0.4 % in the viscosity at dt = 3e-3 when they were
+   sampled). So the step itself is kept and the sampled moments are taken at the
+   middle of the flight: y - v dt/2 with the final y and v, or, for a particle that met
+   a wall, the state the wall routine gives for dt/2 (tallied there; the pass keeps a
+   list of those particles for each block, so that the tally leaves them out).
    --------------------------------------------------------------------------------- */
+#define COUETTE_DSMC__BLOCK 256
+
 typedef struct {                     /* what the particle loop carries */
     couette_dsmc *s;
     const couette_dsmc__lay *F;
     double *acc, *samp;
     double *Y, *VX, *VY, *VZ;
-    double h, inv_dy, dt;
+    double h, inv_dy, dt, hdt;       /* hdt = dt/2 */
     double hz, E;                    /* relaxation clock: hazard sum, threshold */
     long nrelax;
     int sp;
+    int wb, wn[2];                   /* sampled at a wall: block parity, counts, */
+    long wk[2][COUETTE_DSMC__BLOCK]; /* and particle indices, in order */
 #if COUETTE_DSMC__SSE2
     __m128d H2, INV2, DT2, SIGN2;    /* h, 1/dy, dt, -0.0 in both lanes */
 #endif
 } couette_dsmc__pass_ctx;
 
 /* particle k: relaxation, drag, flight, walls (the reference, scalar path) */
-static COUETTE_DSMC__HOT_INLINE void couette_dsmc__move_one(couette_dsmc__pass_ctx *P, long k)
+static COUETTE_DSMC__HOT_INLINE void couette_dsmc__move_one(couette_dsmc__pass_ctx *P, long k, const int sampling)
 {
     double y = P->Y[k], x = P->VX[k], v = P->VY[k], w = P->VZ[k], yn;
     const double h = P->h;
@@ -771,21 +813,27 @@ static COUETTE_DSMC__HOT_INLINE void couette_dsmc__move_one(couette_dsmc__pass_c
     if (P->hz >= P->E) {                                     /* relaxation to f_i2 */
         double t[3];                                         /* (x, v, w never have */
         t[0] = x; t[1] = v; t[2] = w;                        /* their address taken) */
-        couette_dsmc__relax(P->s, P->sp, (int)(L - P->F), t, t + 1, t + 2);
+        couette_dsmc__relax(P->s, P->sp, (int)(L - P->F), t, t + 1, t + 2);   /* and its drag */
         x = t[0]; v = t[1]; w = t[2];
         P->hz = 0.0;
         P->E = -COUETTE_DSMC_LOG(couette_dsmc__uniform(P->s));
         ++P->nrelax;
+    } else {
+        x = L->f * x + L->gx;                                /* drag, (MC2) */
+        v = L->f * v + L->gy;
+        w = L->f * w + L->gz;
     }
-    x = L->f * x + L->gx;                                    /* drag, (MC2) */
-    v = L->f * v + L->gy;
-    w = L->f * w + L->gz;
     yn = y + v * P->dt;
     if (COUETTE_DSMC_FABS(yn) > h) {
-        double t[3];
+        double t[3], m[4];
         t[0] = x; t[1] = v; t[2] = w;
-        yn = couette_dsmc__wall_cold(P->s, P->sp, y, t, t + 1, t + 2);
+        yn = couette_dsmc__wall_cold(P->s, P->sp, y, t, t + 1, t + 2, sampling ? m : 0);
         x = t[0]; v = t[1]; w = t[2];
+        if (sampling) {                                      /* its moments at dt/2, now */
+            int J = (int)((m[0] + h) * P->inv_dy);
+            couette_dsmc__sample_add(P->samp + COUETTE_DSMC__NSAMP * J, m[1], m[2], m[3]);
+            P->wk[P->wb][P->wn[P->wb]++] = k;
+        }
     }
     P->Y[k] = yn; P->VX[k] = x; P->VY[k] = v; P->VZ[k] = w;
 }
@@ -820,11 +868,23 @@ static COUETTE_DSMC__HOT_INLINE int couette_dsmc__move_two(couette_dsmc__pass_ct
 }
 #endif
 
+/* particle k's sampled moments at the middle of its flight, unless it met a wall
+   (those were tallied by the wall routine: list wk[wb] of the block, cursor *c) */
+static COUETTE_DSMC__HOT_INLINE void couette_dsmc__sample_mid(couette_dsmc__pass_ctx *P, long k, int wb, int *c)
+{
+    const double v = P->VY[k];
+    if (*c < P->wn[wb] && P->wk[wb][*c] == k) { ++*c; return; }
+    couette_dsmc__sample_add(P->samp + COUETTE_DSMC__NSAMP * (int)((P->Y[k] - v * P->hdt + P->h) * P->inv_dy),
+                             P->VX[k], v, P->VZ[k]);
+}
+
 /* the moments of particles k0..k1-1 (after their move) into their layers, in
-   particle order */
+   particle order; sampled ones at the middle of the flight (see above) */
 static COUETTE_DSMC__HOT_INLINE void couette_dsmc__tally(couette_dsmc__pass_ctx *P, long k0, long k1, const int sampling)
 {
     const double h = P->h, inv_dy = P->inv_dy;
+    const int wb = (int)((k0 / COUETTE_DSMC__BLOCK) & 1);
+    int wc = 0;
     long k = k0;
 #if COUETTE_DSMC__SSE2
     const __m128d one = _mm_set1_pd(1.0);
@@ -842,8 +902,8 @@ static COUETTE_DSMC__HOT_INLINE void couette_dsmc__tally(couette_dsmc__pass_ctx 
         _mm_storeu_pd(a + 2, _mm_add_pd(_mm_loadu_pd(a + 2), _mm_unpackhi_pd(v, w)));
         _mm_store_sd(a + 4, _mm_add_sd(_mm_load_sd(a + 4), _mm_unpackhi_pd(q, q)));
         if (sampling) {
-            couette_dsmc__sample_add(P->samp + COUETTE_DSMC__NSAMP * J0, P->VX[k], P->VY[k], P->VZ[k]);
-            couette_dsmc__sample_add(P->samp + COUETTE_DSMC__NSAMP * J1, P->VX[k + 1], P->VY[k + 1], P->VZ[k + 1]);
+            couette_dsmc__sample_mid(P, k, wb, &wc);
+            couette_dsmc__sample_mid(P, k + 1, wb, &wc);
         }
     }
 #endif
@@ -852,7 +912,7 @@ static COUETTE_DSMC__HOT_INLINE void couette_dsmc__tally(couette_dsmc__pass_ctx 
         const int J = (int)((P->Y[k] + h) * inv_dy);
         double *a = P->acc + COUETTE_DSMC__ACC * J;
         a[0] += 1.0; a[1] += x; a[2] += v; a[3] += w; a[4] += x * x + v * v + w * w;
-        if (sampling) couette_dsmc__sample_add(P->samp + COUETTE_DSMC__NSAMP * J, x, v, w);
+        if (sampling) couette_dsmc__sample_mid(P, k, wb, &wc);
     }
 }
 
@@ -863,7 +923,6 @@ static COUETTE_DSMC__HOT_INLINE void couette_dsmc__tally(couette_dsmc__pass_ctx 
    with the SSE2 pairs), and the lag of one block keeps the tally's loads off stores
    still in flight (at 4e6 particles, tallying the block just moved cost 50 %).
    The moments of a layer are still summed in particle order: bitwise as before. */
-#define COUETTE_DSMC__BLOCK 256
 
 static COUETTE_DSMC__HOT_INLINE void couette_dsmc__pass_body(couette_dsmc *s, int sp, double *samp, const int sampling)
 {
@@ -880,9 +939,10 @@ static COUETTE_DSMC__HOT_INLINE void couette_dsmc__pass_body(couette_dsmc *s, in
     P.VX = COUETTE_DSMC__PTR(s, s->off_p[sp][1], double);
     P.VY = COUETTE_DSMC__PTR(s, s->off_p[sp][2], double);
     P.VZ = COUETTE_DSMC__PTR(s, s->off_p[sp][3], double);
-    P.h = 0.5 * c->L; P.inv_dy = 1.0 / s->dy; P.dt = c->dt;
+    P.h = 0.5 * c->L; P.inv_dy = 1.0 / s->dy; P.dt = c->dt; P.hdt = 0.5 * c->dt;
     P.hz = s->hz_sum[sp]; P.E = s->hz_next[sp];
     P.nrelax = 0;
+    P.wn[0] = P.wn[1] = 0;
 #if COUETTE_DSMC__SSE2
     P.H2 = _mm_set1_pd(P.h); P.INV2 = _mm_set1_pd(P.inv_dy); P.DT2 = _mm_set1_pd(P.dt); P.SIGN2 = _mm_set1_pd(-0.0);
 #endif
@@ -890,14 +950,16 @@ static COUETTE_DSMC__HOT_INLINE void couette_dsmc__pass_body(couette_dsmc *s, in
     for (b = 0; b < n; b += COUETTE_DSMC__BLOCK) {
         const long e = n - b < COUETTE_DSMC__BLOCK ? n : b + COUETTE_DSMC__BLOCK;
         long k = b;
+        P.wb = (int)((b / COUETTE_DSMC__BLOCK) & 1);
+        P.wn[P.wb] = 0;
 #if COUETTE_DSMC__SSE2
         for (; k + 1 < e; k += 2)
             if (!couette_dsmc__move_two(&P, k)) {
-                couette_dsmc__move_one(&P, k);
-                couette_dsmc__move_one(&P, k + 1);
+                couette_dsmc__move_one(&P, k, sampling);
+                couette_dsmc__move_one(&P, k + 1, sampling);
             }
 #endif
-        for (; k < e; ++k) couette_dsmc__move_one(&P, k);
+        for (; k < e; ++k) couette_dsmc__move_one(&P, k, sampling);
         if (b > 0) couette_dsmc__tally(&P, b - COUETTE_DSMC__BLOCK, b, sampling);
     }
     if (n > 0) couette_dsmc__tally(&P, (n - 1) / COUETTE_DSMC__BLOCK * COUETTE_DSMC__BLOCK, n, sampling);
@@ -1091,19 +1153,6 @@ static void couette_dsmc__collide(couette_dsmc *s)
     }
 }
 
-/* sampled moments of the current particles (Boltzmann mode: after the collisions) */
-static void couette_dsmc__sample(couette_dsmc *s, int sp, double *samp)
-{
-    const couette_dsmc_config *c = &s->cfg;
-    long n = sp == 1 ? c->N1 : c->N2, k;
-    const double *Y = COUETTE_DSMC__CPTR(s, s->off_p[sp][0], double);
-    const double *VX = COUETTE_DSMC__CPTR(s, s->off_p[sp][1], double);
-    const double *VY = COUETTE_DSMC__CPTR(s, s->off_p[sp][2], double);
-    const double *VZ = COUETTE_DSMC__CPTR(s, s->off_p[sp][3], double);
-    for (k = 0; k < n; ++k)
-        couette_dsmc__sample_add(samp + COUETTE_DSMC__NSAMP * couette_dsmc__layer(s, Y[k]), VX[k], VY[k], VZ[k]);
-}
-
 COUETTE_DSMC_DEF int couette_dsmc_init(void *mem, size_t size, const couette_dsmc_config *c,
                                        couette_dsmc_fill_fn fill, void *fill_state, couette_dsmc **out)
 {
@@ -1177,20 +1226,15 @@ COUETTE_DSMC_DEF long couette_dsmc_advance(couette_dsmc *s, long max_steps)
             samp = COUETTE_DSMC__PTR(s, s->off_samp, double) + (size_t)b * 2 * (s->cfg.layers + 1) * COUETTE_DSMC__NSAMP;
             s->samples[b]++;
         }
-        if (s->cfg.model == COUETTE_DSMC_BOLTZMANN) {
-            double *samp2 = samp ? samp + (size_t)(s->cfg.layers + 1) * COUETTE_DSMC__NSAMP : 0;
-            couette_dsmc__pass(s, 2, 0);                 /* free flight and walls */
-            if (s->cfg.N1) couette_dsmc__pass(s, 1, 0);
+        /* both modes sample at the middle of the flight (see the pass): the kinetic
+           mode after relaxation and drag, the Boltzmann mode after the previous step's
+           collisions, which are the states of the symmetric splitting either way */
+        couette_dsmc__pass(s, 2, samp ? samp + (size_t)(s->cfg.layers + 1) * COUETTE_DSMC__NSAMP : 0);
+        if (s->cfg.N1) couette_dsmc__pass(s, 1, samp);
+        if (s->cfg.model == COUETTE_DSMC_BOLTZMANN) {    /* the pass was a free flight */
             couette_dsmc__cells(s, 2);
             if (s->cfg.N1) couette_dsmc__cells(s, 1);
             couette_dsmc__collide(s);
-            if (samp) {
-                couette_dsmc__sample(s, 2, samp2);
-                if (s->cfg.N1) couette_dsmc__sample(s, 1, samp);
-            }
-        } else {
-            couette_dsmc__pass(s, 2, samp ? samp + (size_t)(s->cfg.layers + 1) * COUETTE_DSMC__NSAMP : 0);
-            if (s->cfg.N1) couette_dsmc__pass(s, 1, samp);
         }
         couette_dsmc__fields(s);
         ++s->step;
