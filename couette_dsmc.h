@@ -261,6 +261,9 @@ COUETTE_DSMC_DEF void couette_xoshiro256_fill(void *g, uint64_t *buf, size_t n);
 #ifndef COUETTE_DSMC_EXP
 #define COUETTE_DSMC_EXP(x) exp(x)
 #endif
+#ifndef COUETTE_DSMC_EXPM1
+#define COUETTE_DSMC_EXPM1(x) expm1(x)
+#endif
 #ifndef COUETTE_DSMC_LOG
 #define COUETTE_DSMC_LOG(x) log(x)
 #endif
@@ -321,6 +324,7 @@ struct couette_dsmc {
     size_t off_lay[3];             /* couette_dsmc__lay[layers] */
     size_t off_ref[3];             /* couette_dsmc__ref[layers] */
     size_t off_acc[3];             /* per-step moments: [layers][ACC] */
+    size_t off_debt[3];            /* kinetic mode: relaxation noise to pay back, [layers + 1][4] */
     size_t off_samp;               /* sampled moments: [batch][species 0..1][layers][NSAMP] */
     size_t off_rng;                /* uint64_t[NRNG] */
     /* Boltzmann mode only (0 otherwise) */
@@ -516,6 +520,8 @@ static size_t couette_dsmc__layout(const couette_dsmc_config *c, couette_dsmc *s
         off += couette_dsmc__round(M * sizeof(couette_dsmc__ref));
         if (s) s->off_acc[sp] = off;
         off += couette_dsmc__round(M * COUETTE_DSMC__ACC * sizeof(double));
+        if (s) s->off_debt[sp] = off;
+        off += couette_dsmc__round(M * 4 * sizeof(double));
     }
     if (s) s->off_samp = off;
     off += couette_dsmc__round((size_t)c->batches * 2 * M * COUETTE_DSMC__NSAMP * sizeof(double));
@@ -577,6 +583,73 @@ static double couette_dsmc__inv_count(const couette_dsmc *s, int sp, int I)
 static double couette_dsmc__keep(const couette_dsmc *s, int sp, int I)
 {
     return 1.0 - couette_dsmc__inv_count(s, sp, I);
+}
+
+/* ---------------------------------------------------------------------------------
+   Relaxation without noise in the layers' momentum and energy. A relaxation replaces
+   a particle's velocity by a draw: it conserves the layer's momentum and energy (or,
+   for the impurity, exchanges the model's amounts with the gas) only on average. The
+   realized minus the expected change of each layer's momentum and energy, summed over
+   its relaxations of a step, is a random walk in those conserved quantities (in a
+   periodic elastic box the energy wandered by 20 % in 300 tau-bar at 100 particles a
+   layer); with walls it feeds the slow hydrodynamic modes, whose relaxation time
+   grows as L^2: a noise a real gas does not have. Here it is paid back in the next
+   step: each layer keeps the noise of its relaxations (couette_dsmc__relax adds the
+   realized change relative to the drag map, this routine subtracts the expected one,
+   both relative to the same map), and the next step's drag map of the layer,
+   v -> u + f (v - u), becomes v -> u + f s (v - u) + delta, with delta = -P_noise/(N m)
+   and s chosen so that the layer's energy changes by -E_noise: every particle of the
+   layer shares the correction (delta ~ v_th/N per relaxation, s - 1 ~ 1/N), no
+   velocity is drawn differently, and the map costs nothing per particle. What cannot
+   be paid (a layer with too few particles, or s^2 outside [1/4, 4]) is carried over.
+   Momentum and energy are then conserved to rounding by the relaxations, and the
+   model's averages are unchanged.
+   --------------------------------------------------------------------------------- */
+static void couette_dsmc__conserve(couette_dsmc *s, int sp)
+{
+    const couette_dsmc_config *c = &s->cfg;
+    couette_dsmc__lay *F = COUETTE_DSMC__PTR(s, s->off_lay[sp], couette_dsmc__lay);
+    const couette_dsmc__ref *R = COUETTE_DSMC__CPTR(s, s->off_ref[sp], couette_dsmc__ref);
+    const double *A = COUETTE_DSMC__CPTR(s, s->off_acc[sp], double);
+    double *D = COUETTE_DSMC__PTR(s, s->off_debt[sp], double), m = s->m[sp], d = c->d;
+    int I, j;
+    for (I = 0; I < c->layers; ++I) {
+        const double *a = A + COUETTE_DSMC__ACC * I;
+        double *q = D + 4 * I, N = a[0], u[3], K, f = F[I].f, g[3], p, ev[3], ev2, sv2;
+        g[0] = F[I].gx; g[1] = F[I].gy; g[2] = F[I].gz;   /* the model's own drag map */
+        if (N >= 2) {
+            /* pay: the shift and the scale of the drag map */
+            double del[3], s2, ud = 0, dd = 0, fs;
+            for (j = 0; j < 3; ++j) { u[j] = a[1 + j] / N; del[j] = -q[j] / (N * m); ud += u[j] * del[j]; dd += del[j] * del[j]; }
+            K = 0.5 * m * (a[4] - N * (u[0] * u[0] + u[1] * u[1] + u[2] * u[2]));
+            if (K > 0 && f > 0) {
+                s2 = 1.0 - (q[3] + 0.5 * N * m * (2.0 * ud + dd)) / (f * f * K);
+                if (s2 < 0.25) s2 = 0.25;
+                if (s2 > 4.0) s2 = 4.0;
+                fs = f * COUETTE_DSMC_SQRT(s2);
+                q[3] += (fs * fs - f * f) * K + 0.5 * N * m * (2.0 * ud + dd);   /* what was paid */
+                for (j = 0; j < 3; ++j) q[j] = 0.0;
+                F[I].f = fs;
+                F[I].gx = (1.0 - fs) * u[0] + del[0];
+                F[I].gy = (1.0 - fs) * u[1] + del[1];
+                F[I].gz = (1.0 - fs) * u[2] + del[2];
+            }
+        }
+        /* the model's expected change by the coming step's relaxations, relative to its
+           own map (the relaxed particles bypass the correction: the part of it they do
+           not receive stays in the debt): each particle relaxes with p = 1 - exp(-lam),
+           its new velocity has mean u + fh (c - u) and d fh^2 sr^2 of variance about it */
+        p = -COUETTE_DSMC_EXPM1(-F[I].lam);
+        if (!(N >= 1) || !(p > 0)) continue;
+        ev[0] = R[I].ux + R[I].fh * (R[I].rx - R[I].ux);
+        ev[1] = R[I].uy + R[I].fh * (R[I].ry - R[I].uy);
+        ev[2] = R[I].uz + R[I].fh * (R[I].rz - R[I].uz);
+        ev2 = ev[0] * ev[0] + ev[1] * ev[1] + ev[2] * ev[2] + d * R[I].fh * R[I].fh * R[I].sr * R[I].sr;
+        sv2 = f * f * a[4] + 2.0 * f * (g[0] * a[1] + g[1] * a[2] + g[2] * a[3]) + N * (g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
+        for (j = 0; j < 3; ++j) q[j] -= p * m * (N * ev[j] - (f * a[1 + j] + N * g[j]));
+        q[3] -= p * 0.5 * m * (N * ev2 - sv2);
+    }
+    F[c->layers] = F[c->layers - 1];
 }
 
 static void couette_dsmc__fields(couette_dsmc *s)
@@ -661,6 +734,10 @@ static void couette_dsmc__fields(couette_dsmc *s)
     im[c->layers] = im[c->layers - 1];
     gr[c->layers] = gr[c->layers - 1];
     ir[c->layers] = ir[c->layers - 1];
+#ifndef COUETTE_DSMC__NO_CONSERVE
+    couette_dsmc__conserve(s, 2);
+    if (c->N1) couette_dsmc__conserve(s, 1);
+#endif
 }
 
 /* ---------------------------------------------------------------------------------
@@ -742,9 +819,15 @@ static int couette_dsmc__layer(const couette_dsmc *s, double y)
 static COUETTE_DSMC__COLD void couette_dsmc__relax(couette_dsmc *s, int sp, int I, double *x, double *v, double *w)
 {
     const couette_dsmc__ref *R = COUETTE_DSMC__PTR(s, s->off_ref[sp], couette_dsmc__ref) + I;
+    const couette_dsmc__lay *F = COUETTE_DSMC__PTR(s, s->off_lay[sp], couette_dsmc__lay) + I;
+    double *q = COUETTE_DSMC__PTR(s, s->off_debt[sp], double) + 4 * (I < s->cfg.layers ? I : s->cfg.layers - 1);
+    double m = s->m[sp], ox = F->f * *x + F->gx, oy = F->f * *v + F->gy, oz = F->f * *w + F->gz;
     *x = R->ux + R->fh * (R->rx + R->sr * couette_dsmc__normal(s) - R->ux);
     *v = R->uy + R->fh * (R->ry + R->sr * couette_dsmc__normal(s) - R->uy);
     if (s->cfg.d == 3) *w = R->uz + R->fh * (R->rz + R->sr * couette_dsmc__normal(s) - R->uz);
+    /* the change against the drag map the particle would otherwise have had */
+    q[0] += m * (*x - ox); q[1] += m * (*v - oy); q[2] += m * (*w - oz);
+    q[3] += 0.5 * m * ((*x * *x + *v * *v + *w * *w) - (ox * ox + oy * oy + oz * oz));
 }
 
 static COUETTE_DSMC__COLD double couette_dsmc__wall_cold(couette_dsmc *s, int sp, double y0, double *x, double *v, double *w,
