@@ -834,6 +834,33 @@ static COUETTE_DSMC__HOT_INLINE void couette_dsmc__tally(couette_dsmc__pass_ctx 
     }
 }
 
+/* the loop's context for species sp (shared by the pass and the checkpoint check) */
+static COUETTE_DSMC__HOT_INLINE void couette_dsmc__ctx(couette_dsmc *s, int sp, couette_dsmc__pass_ctx *P)
+{
+    P->s = s; P->sp = sp;
+    P->F = COUETTE_DSMC__PTR(s, s->off_lay[sp], couette_dsmc__lay);
+    P->acc = COUETTE_DSMC__PTR(s, s->off_acc[sp], double);
+    P->Y = COUETTE_DSMC__PTR(s, s->off_p[sp][0], double);
+    P->VX = COUETTE_DSMC__PTR(s, s->off_p[sp][1], double);
+    P->VY = COUETTE_DSMC__PTR(s, s->off_p[sp][2], double);
+    P->VZ = COUETTE_DSMC__PTR(s, s->off_p[sp][3], double);
+    P->h = 0.5 * s->cfg.L; P->inv_dy = 1.0 / s->dy; P->dt = s->cfg.dt;
+#if COUETTE_DSMC__SSE2
+    P->H2 = _mm_set1_pd(P->h); P->INV2 = _mm_set1_pd(P->inv_dy); P->DT2 = _mm_set1_pd(P->dt); P->SIGN2 = _mm_set1_pd(-0.0);
+#endif
+}
+
+/* adds the y = +L/2 entry (M) of a layer array, `width` doubles a layer, into the
+   last layer and clears it */
+static void couette_dsmc__fold(double *a, int M, int width)
+{
+    int j;
+    for (j = 0; j < width; ++j) {
+        a[width * (M - 1) + j] += a[width * M + j];
+        a[width * M + j] = 0.0;
+    }
+}
+
 /* The particles go in blocks of BLOCK: block b is moved, then the moments of block
    b - 1 (still in L1) are added up. Apart, each loop's dependency chains are short
    (the scatter-add waits on the new position, which waits on the layer's fields:
@@ -850,20 +877,10 @@ static COUETTE_DSMC__HOT_INLINE void couette_dsmc__pass_body(couette_dsmc *s, in
     const int M = c->layers;
     couette_dsmc__pass_ctx P;
     long b;
-    P.s = s; P.sp = sp;
-    P.F = COUETTE_DSMC__PTR(s, s->off_lay[sp], couette_dsmc__lay);
-    P.acc = COUETTE_DSMC__PTR(s, s->off_acc[sp], double);
+    couette_dsmc__ctx(s, sp, &P);
     P.samp = samp;
-    P.Y = COUETTE_DSMC__PTR(s, s->off_p[sp][0], double);
-    P.VX = COUETTE_DSMC__PTR(s, s->off_p[sp][1], double);
-    P.VY = COUETTE_DSMC__PTR(s, s->off_p[sp][2], double);
-    P.VZ = COUETTE_DSMC__PTR(s, s->off_p[sp][3], double);
-    P.h = 0.5 * c->L; P.inv_dy = 1.0 / s->dy; P.dt = c->dt;
     P.hz = s->hz_sum[sp]; P.E = s->hz_next[sp];
     P.nrelax = 0;
-#if COUETTE_DSMC__SSE2
-    P.H2 = _mm_set1_pd(P.h); P.INV2 = _mm_set1_pd(P.inv_dy); P.DT2 = _mm_set1_pd(P.dt); P.SIGN2 = _mm_set1_pd(-0.0);
-#endif
     COUETTE_DSMC_MEMSET(P.acc, 0, (size_t)(M + 1) * COUETTE_DSMC__ACC * sizeof(double));
     for (b = 0; b < n; b += COUETTE_DSMC__BLOCK) {
         const long e = n - b < COUETTE_DSMC__BLOCK ? n : b + COUETTE_DSMC__BLOCK;
@@ -882,19 +899,8 @@ static COUETTE_DSMC__HOT_INLINE void couette_dsmc__pass_body(couette_dsmc *s, in
     s->hz_sum[sp] = P.hz;
     s->hz_next[sp] = P.E;
     s->ncoll[sp] += (uint64_t)P.nrelax;
-    {   /* fold the y = +L/2 entry into the last layer */
-        double *acc = P.acc;
-        int j;
-        for (j = 0; j < COUETTE_DSMC__ACC; ++j) {
-            acc[COUETTE_DSMC__ACC * (M - 1) + j] += acc[COUETTE_DSMC__ACC * M + j];
-            acc[COUETTE_DSMC__ACC * M + j] = 0.0;
-        }
-        if (sampling)
-            for (j = 0; j < COUETTE_DSMC__NSAMP; ++j) {
-                samp[COUETTE_DSMC__NSAMP * (M - 1) + j] += samp[COUETTE_DSMC__NSAMP * M + j];
-                samp[COUETTE_DSMC__NSAMP * M + j] = 0.0;
-            }
-    }
+    couette_dsmc__fold(P.acc, M, COUETTE_DSMC__ACC);
+    if (sampling) couette_dsmc__fold(samp, M, COUETTE_DSMC__NSAMP);
 }
 
 /* two instances of the loop, with and without sampling (a constant flag after inlining) */
@@ -1082,6 +1088,24 @@ static void couette_dsmc__sample(couette_dsmc *s, int sp, double *samp)
         couette_dsmc__sample_add(samp + COUETTE_DSMC__NSAMP * couette_dsmc__layer(s, Y[k]), VX[k], VY[k], VZ[k]);
 }
 
+/* the scalars init derives from the configuration (a checkpoint's must equal them) */
+static void couette_dsmc__derived(const couette_dsmc_config *c, couette_dsmc *s)
+{
+    s->dy = c->L / c->layers;
+    s->m[1] = c->mu; s->m[2] = 1.0;
+    s->steps_transient = (long)(c->t_transient / c->dt + 0.5);
+    s->steps_batch = (long)(c->t_average / c->dt / c->batches + 0.5);
+    s->steps_total = s->steps_transient + s->steps_batch * c->batches;
+}
+
+/* Boltzmann mode: the first guess of the running g_max of a cell, gas-gas (sp = 2)
+   or impurity-gas (sp = 1); g_max only grows from it */
+static double couette_dsmc__gmax0(const couette_dsmc_config *c, int sp)
+{
+    return sp == 2 ? 6.0 * COUETTE_DSMC_SQRT(2.0 * COUETTE_DSMC__TW)
+                   : 6.0 * COUETTE_DSMC_SQRT(COUETTE_DSMC__TW * (1.0 + 1.0 / c->mu));
+}
+
 COUETTE_DSMC_DEF int couette_dsmc_init(void *mem, size_t size, const couette_dsmc_config *c,
                                        couette_dsmc_fill_fn fill, void *fill_state, couette_dsmc **out)
 {
@@ -1098,11 +1122,7 @@ COUETTE_DSMC_DEF int couette_dsmc_init(void *mem, size_t size, const couette_dsm
     s->block_size = need;
     s->cfg = *c;
     couette_dsmc__layout(c, s);
-    s->dy = c->L / c->layers;
-    s->m[1] = c->mu; s->m[2] = 1.0;
-    s->steps_transient = (long)(c->t_transient / c->dt + 0.5);
-    s->steps_batch = (long)(c->t_average / c->dt / c->batches + 0.5);
-    s->steps_total = s->steps_transient + s->steps_batch * c->batches;
+    couette_dsmc__derived(c, s);
     s->fill = fill; s->fill_state = fill_state;
     {
         couette_xoshiro256 g;
@@ -1133,8 +1153,8 @@ COUETTE_DSMC_DEF int couette_dsmc_init(void *mem, size_t size, const couette_dsm
         double *gm = COUETTE_DSMC__PTR(s, s->off_gmax, double);
         int I;
         for (I = 0; I <= c->layers; ++I) {
-            gm[I] = 6.0 * COUETTE_DSMC_SQRT(2.0 * COUETTE_DSMC__TW);
-            gm[c->layers + 1 + I] = 6.0 * COUETTE_DSMC_SQRT(COUETTE_DSMC__TW * (1.0 + 1.0 / c->mu));
+            gm[I] = couette_dsmc__gmax0(c, 2);
+            gm[c->layers + 1 + I] = couette_dsmc__gmax0(c, 1);
         }
     }
     couette_dsmc__fields(s);
