@@ -198,10 +198,24 @@ COUETTE_DSMC_DEF int couette_dsmc_measure(const couette_dsmc *sim, double bulk_f
 
 /* Checkpoints: a byte image of the whole state with a format version and a checksum.
    Restoring it and advancing gives bitwise the same results as never stopping (with
-   the built-in generator; a user generator must be saved and restored by its owner). */
+   the built-in generator; a user generator must be saved and restored by its owner).
+   An image is input, and its checksum is no key: load checks all of the state against
+   what init and advance can build (the layout's offsets, the derived scalars, the step
+   and sample counters, the generator's cursor, cached normal and state, the relaxation
+   clocks, every particle inside the walls with finite velocities under a cap no run
+   reaches, the sampled moments, zero padding; the per-step moments, the fields and the
+   Boltzmann cell lists recomputed from the particles, bitwise; g_max bounded) and
+   refuses anything else with COUETTE_DSMC_EFORMAT, *sim untouched and mem holding no
+   usable state. mem must not overlap buf. checkpoint_config checks the header only.
+   checkpoint_check validates exactly as load does, in the memory load would use
+   (overwritten), and writes the reason of a refusal to msg, e.g. "particle 17 of
+   species 2 outside the walls (y = 1e+06)"; with mem = NULL it checks the header
+   alone (and returns COUETTE_DSMC_EINVAL if that passes). */
 COUETTE_DSMC_DEF size_t couette_dsmc_checkpoint_size(const couette_dsmc *sim);
 COUETTE_DSMC_DEF int couette_dsmc_checkpoint_save(const couette_dsmc *sim, void *buf, size_t size);
 COUETTE_DSMC_DEF int couette_dsmc_checkpoint_config(const void *buf, size_t size, couette_dsmc_config *c);
+COUETTE_DSMC_DEF int couette_dsmc_checkpoint_check(const void *buf, size_t size, void *mem, size_t memsize,
+                                                   char *msg, size_t msglen);
 COUETTE_DSMC_DEF int couette_dsmc_checkpoint_load(const void *buf, size_t size, void *mem, size_t memsize,
                                                   couette_dsmc_fill_fn fill, void *fill_state,
                                                   couette_dsmc **sim);
@@ -225,6 +239,7 @@ COUETTE_DSMC_DEF void couette_xoshiro256_fill(void *g, uint64_t *buf, size_t n);
 #define COUETTE_DSMC__IMPLEMENTATION_DONE
 
 #include <math.h>
+#include <stdarg.h>
 #include <string.h>
 /* the particle loop takes two particles at a time in SSE2 where the compiler targets
    it (all x86-64); COUETTE_DSMC_NO_SIMD selects the scalar loop, with bitwise the
@@ -259,6 +274,13 @@ COUETTE_DSMC_DEF void couette_xoshiro256_fill(void *g, uint64_t *buf, size_t n);
 #endif
 #ifndef COUETTE_DSMC_MEMSET
 #define COUETTE_DSMC_MEMSET(d, v, n) memset(d, v, n)
+#endif
+#ifndef COUETTE_DSMC_MEMCMP
+#define COUETTE_DSMC_MEMCMP(a, b, n) memcmp(a, b, n)
+#endif
+#ifndef COUETTE_DSMC_VSNPRINTF           /* formats the reasons of refused checkpoints */
+#include <stdio.h>
+#define COUETTE_DSMC_VSNPRINTF(b, n, f, ap) vsnprintf(b, n, f, ap)
 #endif
 
 #define COUETTE_DSMC__TWOPI 6.283185307179586477
@@ -1603,42 +1625,401 @@ COUETTE_DSMC_DEF int couette_dsmc_checkpoint_save(const couette_dsmc *s, void *b
     return COUETTE_DSMC_OK;
 }
 
-static int couette_dsmc__check_image(const void *buf, size_t size)
+/* ---------------------------------------------------------------------------------
+   Checkpoint validation. The checksum catches accidents, not intent (anyone can
+   recompute it), and the stepper trusts its state: an RNG cursor, an array offset or
+   a particle outside its range is an out-of-bounds access. So a loaded image must be
+   a state init and advance can build. The image is copied into the caller's memory
+   and checked there (no allocation): what is derived from the configuration must
+   equal its recomputation, what is derived from the particles (the per-step moments,
+   the fields, the Boltzmann cell lists) is recomputed in place, by the stepper's own
+   code, and compared bitwise with the image; the rest is checked against the range
+   the stepper can produce.
+   --------------------------------------------------------------------------------- */
+#if defined(__GNUC__) || defined(__clang__)
+#define COUETTE_DSMC__PRINTF(f, a) __attribute__((format(printf, f, a)))
+#else
+#define COUETTE_DSMC__PRINTF(f, a)
+#endif
+static int couette_dsmc__why(char *msg, size_t len, int status, const char *fmt, ...) COUETTE_DSMC__PRINTF(4, 5);
+static int couette_dsmc__why(char *msg, size_t len, int status, const char *fmt, ...)
+{
+    if (msg && len) {
+        va_list ap;
+        va_start(ap, fmt);
+        COUETTE_DSMC_VSNPRINTF(msg, len, fmt, ap);
+        va_end(ap);
+    }
+    return status;
+}
+
+static int couette_dsmc__check_header(const void *buf, size_t size, couette_dsmc *hdr, char *msg, size_t len)
+{
+    char why[128];
+    size_t need;
+    uint64_t h;
+    if (!buf) return couette_dsmc__why(msg, len, COUETTE_DSMC_EFORMAT, "no image");
+    if (size < sizeof *hdr + 8)
+        return couette_dsmc__why(msg, len, COUETTE_DSMC_EFORMAT, "%llu bytes: shorter than a checkpoint header (truncated?)",
+                                 (unsigned long long)size);
+    COUETTE_DSMC_MEMCPY(hdr, buf, sizeof *hdr);
+    if (hdr->magic != COUETTE_DSMC__MAGIC)
+        return couette_dsmc__why(msg, len, COUETTE_DSMC_EFORMAT, "not a couette_dsmc checkpoint (no magic number)");
+    if (hdr->version != COUETTE_DSMC_FORMAT_VERSION)
+        return couette_dsmc__why(msg, len, COUETTE_DSMC_EFORMAT, "format version %llu, this code reads version %d",
+                                 (unsigned long long)hdr->version, COUETTE_DSMC_FORMAT_VERSION);
+    if (couette_dsmc_config_check(&hdr->cfg, why, sizeof why) != COUETTE_DSMC_OK)
+        return couette_dsmc__why(msg, len, COUETTE_DSMC_EFORMAT, "invalid configuration: %s", why);
+    need = couette_dsmc__layout(&hdr->cfg, 0);
+    if (hdr->block_size != need)
+        return couette_dsmc__why(msg, len, COUETTE_DSMC_EFORMAT, "block size %llu, the configuration lays out %llu bytes",
+                                 (unsigned long long)hdr->block_size, (unsigned long long)need);
+    if (size != need + 8)
+        return couette_dsmc__why(msg, len, COUETTE_DSMC_EFORMAT, "%llu bytes, the configuration's checkpoint has %llu (truncated?)",
+                                 (unsigned long long)size, (unsigned long long)(need + 8));
+    COUETTE_DSMC_MEMCPY(&h, (const char *)buf + need, 8);
+    if (h != couette_dsmc__hash(buf, need)) return couette_dsmc__why(msg, len, COUETTE_DSMC_EFORMAT, "checksum mismatch (corrupted)");
+    return COUETTE_DSMC_OK;
+}
+
+/* samples of batch b taken in the first `step` steps: the rule of couette_dsmc_advance
+   (step index t = step' + 1 - steps_transient > 0 is sampled when t % sample_every == 0,
+   into batch min((t - 1)/steps_batch, batches - 1)) counted in closed form */
+static long couette_dsmc__samples_by(const couette_dsmc *s, long step, int b)
+{
+    long T = step - s->steps_transient, K = s->cfg.sample_every, lo, hi;
+    if (T <= 0) return 0;                      /* then steps_batch > 0: T <= batches steps_batch */
+    lo = (long)b * s->steps_batch;             /* batch b: t in (lo, hi] */
+    hi = b == s->cfg.batches - 1 || lo + s->steps_batch > T ? T : lo + s->steps_batch;
+    return hi > lo ? hi / K - lo / K : 0;
+}
+
+/* the arrays of the block in layout order, with the bytes each uses (the rest of its
+   aligned slot is padding, zero as init leaves it) */
+typedef struct { size_t off, used; const char *name; } couette_dsmc__span;
+static int couette_dsmc__spans(const couette_dsmc *s, couette_dsmc__span *r)
+{
+    static const char *const pn[4] = {"y", "v_x", "v_y", "v_z"};
+    const couette_dsmc_config *c = &s->cfg;
+    size_t M = (size_t)c->layers + 1;
+    int n = 0, sp, k;
+    r[n].off = 0; r[n].used = sizeof(couette_dsmc); r[n++].name = "header";
+    for (sp = 1; sp <= 2; ++sp) {
+        size_t np = (size_t)(sp == 1 ? c->N1 : c->N2);
+        for (k = 0; k < 4; ++k) { r[n].off = s->off_p[sp][k]; r[n].used = np * sizeof(double); r[n++].name = pn[k]; }
+        r[n].off = s->off_lay[sp]; r[n].used = M * sizeof(couette_dsmc__lay); r[n++].name = "fields";
+        r[n].off = s->off_ref[sp]; r[n].used = M * sizeof(couette_dsmc__ref); r[n++].name = "reference fields";
+        r[n].off = s->off_acc[sp]; r[n].used = M * COUETTE_DSMC__ACC * sizeof(double); r[n++].name = "per-step moments";
+    }
+    r[n].off = s->off_samp; r[n].used = (size_t)c->batches * 2 * M * COUETTE_DSMC__NSAMP * sizeof(double);
+    r[n++].name = "sampled moments";
+    r[n].off = s->off_rng; r[n].used = COUETTE_DSMC__NRNG * sizeof(uint64_t); r[n++].name = "RNG buffer";
+    if (c->model == COUETTE_DSMC_BOLTZMANN) {
+        for (sp = 1; sp <= 2; ++sp) {
+            r[n].off = s->off_idx[sp]; r[n].used = (size_t)(sp == 1 ? c->N1 : c->N2) * sizeof(int32_t); r[n++].name = "cell index";
+            r[n].off = s->off_start[sp]; r[n].used = (M + 1) * sizeof(int32_t); r[n++].name = "cell start";
+        }
+        r[n].off = s->off_gmax; r[n].used = 2 * M * sizeof(double); r[n++].name = "g_max";
+    }
+    return n;
+}
+
+static int couette_dsmc__same_off(const size_t *got, const size_t *want, int n, const char *name, char *msg, size_t len)
+{
+    int i;
+    for (i = 0; i < n; ++i)
+        if (got[i] != want[i])
+            return couette_dsmc__why(msg, len, COUETTE_DSMC_EFORMAT, "array offset %s[%d] = %llu, the layout gives %llu",
+                                     name, i, (unsigned long long)got[i], (unsigned long long)want[i]);
+    return COUETTE_DSMC_OK;
+}
+
+/* |x| <= bound, x finite (NaN fails) */
+static int couette_dsmc__within(double x, double bound)
+{
+    return COUETTE_DSMC__FINITE(x) && COUETTE_DSMC_FABS(x) <= bound;
+}
+
+/* The state s, a copy of the image img (block only), against what init and advance
+   can build; recomputes the derived arrays in s (equal to img's when it passes). */
+static int couette_dsmc__check_state(couette_dsmc *s, const void *img, char *msg, size_t len)
+{
+    const couette_dsmc_config *c = &s->cfg;
+    const int M = c->layers, boltz = c->model == COUETTE_DSMC_BOLTZMANN;
+    const double h = 0.5 * c->L;
+    /* A cap on every velocity component that no run comes near: thermal speeds are
+       sqrt(T/m) (at most ~100 v0 even at mu = 1e-4 and a few T_w), the walls move at
+       U/2. It is needed because huge but finite velocities overflow the moments (v^2
+       summed over a layer, v^3 in the sampled heat flux) to Inf and then NaN, which
+       reaches the positions and the layer index, and grow g_max past what the NTC
+       candidate count (a long) can hold. */
+    const double vcap = 1e6 * (1.0 + c->U);
+    /* the largest -log(u) and Box-Muller radius sqrt(-2 log u) of a uniform u in
+       (0, 1] with 53 bits (u >= 2^-53), with room for rounding */
+    const double umin = 1.0 / 9007199254740992.0, emax = -COUETTE_DSMC_LOG(umin) * (1.0 + 1e-12);
+    const double rmax = COUETTE_DSMC_SQRT(-2.0 * COUETTE_DSMC_LOG(umin)) * (1.0 + 1e-12);
+    const unsigned char *bytes = (const unsigned char *)s;
+    couette_dsmc r;                            /* what init derives from the configuration */
+    couette_dsmc__span sp_[32];
+    int sp, k, b, I, ns, st;
+    long j;
+
+    /* layout and the scalars derived from the configuration */
+    COUETTE_DSMC_MEMSET(&r, 0, sizeof r);
+    couette_dsmc__layout(c, &r);
+    couette_dsmc__derived(c, &r);
+    for (sp = 0; sp < 3; ++sp) {
+        static const char *const pn[3] = {"off_p[0]", "off_p[1]", "off_p[2]"};
+        if ((st = couette_dsmc__same_off(s->off_p[sp], r.off_p[sp], 4, pn[sp], msg, len)) != COUETTE_DSMC_OK) return st;
+    }
+    if ((st = couette_dsmc__same_off(s->off_lay, r.off_lay, 3, "off_lay", msg, len)) != COUETTE_DSMC_OK ||
+        (st = couette_dsmc__same_off(s->off_ref, r.off_ref, 3, "off_ref", msg, len)) != COUETTE_DSMC_OK ||
+        (st = couette_dsmc__same_off(s->off_acc, r.off_acc, 3, "off_acc", msg, len)) != COUETTE_DSMC_OK ||
+        (st = couette_dsmc__same_off(&s->off_samp, &r.off_samp, 1, "off_samp", msg, len)) != COUETTE_DSMC_OK ||
+        (st = couette_dsmc__same_off(&s->off_rng, &r.off_rng, 1, "off_rng", msg, len)) != COUETTE_DSMC_OK ||
+        (st = couette_dsmc__same_off(s->off_idx, r.off_idx, 3, "off_idx", msg, len)) != COUETTE_DSMC_OK ||
+        (st = couette_dsmc__same_off(s->off_start, r.off_start, 3, "off_start", msg, len)) != COUETTE_DSMC_OK ||
+        (st = couette_dsmc__same_off(&s->off_gmax, &r.off_gmax, 1, "off_gmax", msg, len)) != COUETTE_DSMC_OK)
+        return st;
+    if (s->dy != r.dy)
+        return couette_dsmc__why(msg, len, COUETTE_DSMC_EFORMAT, "dy = %.17g, L/layers = %.17g", s->dy, r.dy);
+    for (k = 0; k < 3; ++k)
+        if (s->m[k] != r.m[k])
+            return couette_dsmc__why(msg, len, COUETTE_DSMC_EFORMAT, "mass m[%d] = %g, the configuration gives %g", k, s->m[k], r.m[k]);
+    if (s->steps_transient != r.steps_transient || s->steps_batch != r.steps_batch || s->steps_total != r.steps_total)
+        return couette_dsmc__why(msg, len, COUETTE_DSMC_EFORMAT,
+                                 "step counts (transient, batch, total) = (%ld, %ld, %ld), the configuration gives (%ld, %ld, %ld)",
+                                 s->steps_transient, s->steps_batch, s->steps_total, r.steps_transient, r.steps_batch, r.steps_total);
+    if (s->step < 0 || s->step > s->steps_total)
+        return couette_dsmc__why(msg, len, COUETTE_DSMC_EFORMAT, "step %ld outside [0, %ld]", s->step, s->steps_total);
+    for (b = 0; b < 64; ++b) {
+        long want = b < c->batches ? couette_dsmc__samples_by(s, s->step, b) : 0;
+        if (s->samples[b] != want)
+            return couette_dsmc__why(msg, len, COUETTE_DSMC_EFORMAT, "samples[%d] = %ld, but %ld sampling steps of batch %d are done by step %ld",
+                                     b, s->samples[b], want, b, s->step);
+    }
+    if (s->rng_pos > COUETTE_DSMC__NRNG)
+        return couette_dsmc__why(msg, len, COUETTE_DSMC_EFORMAT, "RNG cursor %llu past its buffer of %d",
+                                 (unsigned long long)s->rng_pos, COUETTE_DSMC__NRNG);
+    if (s->rng_have_spare > 1)
+        return couette_dsmc__why(msg, len, COUETTE_DSMC_EFORMAT, "RNG spare flag %llu (0 or 1)", (unsigned long long)s->rng_have_spare);
+    if (!couette_dsmc__within(s->rng_spare, rmax))
+        return couette_dsmc__why(msg, len, COUETTE_DSMC_EFORMAT, "RNG spare normal %g: Box-Muller draws |x| <= %.4g", s->rng_spare, rmax);
+    if ((s->rng_state[0] | s->rng_state[1] | s->rng_state[2] | s->rng_state[3]) == 0)
+        return couette_dsmc__why(msg, len, COUETTE_DSMC_EFORMAT, "RNG state (xoshiro256**) all zero");
+    if (s->fill || s->fill_state)
+        return couette_dsmc__why(msg, len, COUETTE_DSMC_EFORMAT, "generator callback pointers in the image (save stores none)");
+    /* relaxation clocks: after each particle either it relaxed (sum 0, a new threshold
+       -log(u), which is -0 for u = 1) or the sum stayed below the threshold; the
+       Boltzmann mode's hazards are 0 */
+    for (sp = 0; sp < 3; ++sp) {
+        double e = s->hz_next[sp], z = s->hz_sum[sp];
+        if (sp == 0) {
+            if (e != 0 || z != 0)
+                return couette_dsmc__why(msg, len, COUETTE_DSMC_EFORMAT, "unused relaxation clock [0] not zero (%g, %g)", z, e);
+            continue;
+        }
+        if (!((e > 0 || (e == 0 && signbit(e))) && e <= emax))
+            return couette_dsmc__why(msg, len, COUETTE_DSMC_EFORMAT, "relaxation clock of species %d: hz_next = %g outside (0, %.4g]", sp, e, emax);
+        if (!(z == 0 || (z > 0 && z < e && !boltz)))
+            return couette_dsmc__why(msg, len, COUETTE_DSMC_EFORMAT, "relaxation clock of species %d: hz_sum = %g not in [0, hz_next = %g)%s",
+                                     sp, z, e, boltz ? " (0 in the Boltzmann mode)" : "");
+    }
+
+    /* padding: the alignment gaps between the arrays are zero */
+    ns = couette_dsmc__spans(s, sp_);
+    for (k = 0; k < ns; ++k) {
+        size_t a = sp_[k].off + sp_[k].used, e = k + 1 < ns ? sp_[k + 1].off : (size_t)s->block_size;
+        for (; a < e; ++a)
+            if (bytes[a])
+                return couette_dsmc__why(msg, len, COUETTE_DSMC_EFORMAT, "nonzero padding byte at %llu, after the %s array",
+                                         (unsigned long long)a, sp_[k].name);
+    }
+
+    /* particles */
+    for (sp = 1; sp <= 2; ++sp) {
+        const long n = sp == 1 ? c->N1 : c->N2;
+        const double *Y = COUETTE_DSMC__CPTR(s, s->off_p[sp][0], double), *VX = COUETTE_DSMC__CPTR(s, s->off_p[sp][1], double);
+        const double *VY = COUETTE_DSMC__CPTR(s, s->off_p[sp][2], double), *VZ = COUETTE_DSMC__CPTR(s, s->off_p[sp][3], double);
+        for (j = 0; j < n; ++j) {
+            if (!(Y[j] >= -h && Y[j] <= h))
+                return couette_dsmc__why(msg, len, COUETTE_DSMC_EFORMAT, "particle %ld of species %d outside the walls (y = %g)", j, sp, Y[j]);
+            if (!(couette_dsmc__within(VX[j], vcap) && couette_dsmc__within(VY[j], vcap) && couette_dsmc__within(VZ[j], vcap)))
+                return couette_dsmc__why(msg, len, COUETTE_DSMC_EFORMAT,
+                                         "particle %ld of species %d: velocity (%g, %g, %g) not finite or beyond the cap %g",
+                                         j, sp, VX[j], VY[j], VZ[j], vcap);
+            if (c->d == 2 && VZ[j] != 0)
+                return couette_dsmc__why(msg, len, COUETTE_DSMC_EFORMAT, "particle %ld of species %d: v_z = %g in d = 2", j, sp, VZ[j]);
+        }
+    }
+
+    /* sampled moments: whole counts summing to N samples over the layers, the y = +L/2
+       entry folded away, moments within what particles under the cap can add up to
+       (count, v: count vcap, v v: count vcap^2, |v|^2 v: 3 count vcap^3; twice that
+       for rounding) */
+    for (b = 0; b < c->batches; ++b)
+        for (sp = 1; sp <= 2; ++sp) {
+            const double *q = COUETTE_DSMC__CPTR(s, s->off_samp, double) + ((size_t)b * 2 + (sp == 2)) * (M + 1) * COUETTE_DSMC__NSAMP;
+            const double want = (double)(sp == 1 ? c->N1 : c->N2) * (double)s->samples[b];
+            double tot = 0;
+            for (I = 0; I <= M; ++I, q += COUETTE_DSMC__NSAMP) {
+                const double n0 = q[0], b1 = 2 * n0 * vcap, b2 = b1 * vcap, b3 = 3 * b2 * vcap;
+                if (I == M) {
+                    for (k = 0; k < COUETTE_DSMC__NSAMP; ++k)
+                        if (q[k] != 0)
+                            return couette_dsmc__why(msg, len, COUETTE_DSMC_EFORMAT,
+                                                     "sampled moments of batch %d, species %d: the y = +L/2 entry is not zero", b, sp);
+                    continue;
+                }
+                if (!(n0 >= 0 && n0 <= want && n0 == floor(n0)))
+                    return couette_dsmc__why(msg, len, COUETTE_DSMC_EFORMAT,
+                                             "sampled count %g of batch %d, species %d, layer %d: not a whole number in [0, %g]", n0, b, sp, I, want);
+                tot += n0;
+                if (!(couette_dsmc__within(q[1], b1) && couette_dsmc__within(q[2], b1) && couette_dsmc__within(q[3], b1) &&
+                      couette_dsmc__within(q[4], b2) && q[4] >= 0 && couette_dsmc__within(q[5], b2) && q[5] >= 0 &&
+                      couette_dsmc__within(q[6], b2) && q[6] >= 0 && couette_dsmc__within(q[7], b2) &&
+                      couette_dsmc__within(q[8], b2) && couette_dsmc__within(q[9], b2) &&
+                      couette_dsmc__within(q[10], b3) && couette_dsmc__within(q[11], b3)))
+                    return couette_dsmc__why(msg, len, COUETTE_DSMC_EFORMAT,
+                                             "sampled moments of batch %d, species %d, layer %d: not finite or beyond what %g samples can add up to",
+                                             b, sp, I, n0);
+            }
+            if (want <= 9007199254740992.0 ? tot != want : !(COUETTE_DSMC_FABS(tot - want) <= 1e-9 * want))
+                return couette_dsmc__why(msg, len, COUETTE_DSMC_EFORMAT,
+                                         "sampled counts of batch %d, species %d sum to %.17g, not N x samples = %.17g", b, sp, tot, want);
+        }
+
+    /* Derived from the particles, recomputed in s by the stepper's code and compared
+       with the image bitwise: the per-step moments (as init's accumulation at step 0,
+       else as the pass's tally in particle order and its fold of y = +L/2) and the
+       fields. In the Boltzmann mode the pass tallies before the collisions, so only
+       the counts are the particles'; the rest must be finite and bounded. */
+    for (sp = 2; sp >= 1; --sp) {
+        const long n = sp == 1 ? c->N1 : c->N2;
+        const size_t row = COUETTE_DSMC__ACC * sizeof(double);
+        double *acc = COUETTE_DSMC__PTR(s, s->off_acc[sp], double);
+        const unsigned char *ia = (const unsigned char *)img + s->off_acc[sp];
+        if (s->step == 0) couette_dsmc__accumulate(s, sp);
+        else {
+            couette_dsmc__pass_ctx P;
+            couette_dsmc__ctx(s, sp, &P);
+            COUETTE_DSMC_MEMSET(acc, 0, (size_t)(M + 1) * row);
+            if (n > 0) couette_dsmc__tally(&P, 0, n, 0);
+            couette_dsmc__fold(acc, M, COUETTE_DSMC__ACC);
+        }
+        if (!boltz || s->step == 0) {
+            for (I = 0; I <= M; ++I)
+                if (COUETTE_DSMC_MEMCMP(acc + COUETTE_DSMC__ACC * I, ia + row * I, row) != 0)
+                    return couette_dsmc__why(msg, len, COUETTE_DSMC_EFORMAT,
+                                             "per-step moments of species %d, layer %d, inconsistent with the particles", sp, I);
+        } else {
+            for (I = 0; I <= M; ++I) {
+                double a[COUETTE_DSMC__ACC], b1, b2;
+                COUETTE_DSMC_MEMCPY(a, ia + row * I, row);
+                b1 = 2 * a[0] * vcap; b2 = 3 * b1 * vcap;
+                if (a[0] != acc[COUETTE_DSMC__ACC * I])
+                    return couette_dsmc__why(msg, len, COUETTE_DSMC_EFORMAT,
+                                             "per-step count of species %d, layer %d, is %g, the particles give %g", sp, I, a[0], acc[COUETTE_DSMC__ACC * I]);
+                if (!(couette_dsmc__within(a[1], b1) && couette_dsmc__within(a[2], b1) && couette_dsmc__within(a[3], b1) &&
+                      couette_dsmc__within(a[4], b2) && a[4] >= 0 && a[5] == 0 && a[6] == 0 && a[7] == 0 &&
+                      (I < M || (a[1] == 0 && a[2] == 0 && a[3] == 0 && a[4] == 0))))
+                    return couette_dsmc__why(msg, len, COUETTE_DSMC_EFORMAT,
+                                             "per-step moments of species %d, layer %d: not finite, beyond the cap or misplaced", sp, I);
+            }
+        }
+        if (boltz) {   /* the cell lists: the stepper's sort of these particles (none at step 0) */
+            const size_t ib = (size_t)n * sizeof(int32_t), sb = (size_t)(M + 2) * sizeof(int32_t);
+            COUETTE_DSMC_MEMSET(COUETTE_DSMC__PTR(s, s->off_idx[sp], char), 0, ib);
+            COUETTE_DSMC_MEMSET(COUETTE_DSMC__PTR(s, s->off_start[sp], char), 0, sb);
+            if (s->step > 0 && n > 0) couette_dsmc__cells(s, sp);
+            if (COUETTE_DSMC_MEMCMP(COUETTE_DSMC__PTR(s, s->off_start[sp], char), (const char *)img + s->off_start[sp], sb) != 0 ||
+                COUETTE_DSMC_MEMCMP(COUETTE_DSMC__PTR(s, s->off_idx[sp], char), (const char *)img + s->off_idx[sp], ib) != 0)
+                return couette_dsmc__why(msg, len, COUETTE_DSMC_EFORMAT,
+                                         "cell index arrays of species %d are not the particles sorted by cell", sp);
+            COUETTE_DSMC_MEMCPY(acc, ia, (size_t)(M + 1) * row);     /* the image's (stale) moments back */
+        }
+    }
+    for (sp = 1; sp <= 2; ++sp) {
+        COUETTE_DSMC_MEMSET(COUETTE_DSMC__PTR(s, s->off_lay[sp], char), 0, (size_t)(M + 1) * sizeof(couette_dsmc__lay));
+        COUETTE_DSMC_MEMSET(COUETTE_DSMC__PTR(s, s->off_ref[sp], char), 0, (size_t)(M + 1) * sizeof(couette_dsmc__ref));
+    }
+    couette_dsmc__fields(s);
+    for (sp = 1; sp <= 2; ++sp)
+        for (I = 0; I <= M; ++I)
+            if (COUETTE_DSMC_MEMCMP(COUETTE_DSMC__PTR(s, s->off_lay[sp], couette_dsmc__lay) + I,
+                                    (const char *)img + s->off_lay[sp] + I * sizeof(couette_dsmc__lay), sizeof(couette_dsmc__lay)) != 0 ||
+                COUETTE_DSMC_MEMCMP(COUETTE_DSMC__PTR(s, s->off_ref[sp], couette_dsmc__ref) + I,
+                                    (const char *)img + s->off_ref[sp] + I * sizeof(couette_dsmc__ref), sizeof(couette_dsmc__ref)) != 0)
+                return couette_dsmc__why(msg, len, COUETTE_DSMC_EFORMAT,
+                                         "fields of species %d, layer %d, inconsistent with the particles", sp, I);
+
+    /* Boltzmann g_max: the running maximum of the pairs' |g| from init's first guess
+       (which the unused entry y = +L/2 keeps), bounded by the relative speed the
+       velocity cap allows and so that the NTC candidate count stays far inside a long
+       even with all particles in one cell */
+    if (boltz) {
+        const double *gm = COUETTE_DSMC__CPTR(s, s->off_gmax, double);
+        const double ns2 = couette_dsmc__nsigma2(c), K22 = 0.5 * COUETTE_DSMC__TWOPI * ns2 * M / (double)c->N2 * c->dt;
+        const double K12 = K22 * 0.25 * (1.0 + c->omega) * (1.0 + c->omega), big = 4611686018427387904.0;   /* 2^62 */
+        int w;
+        for (w = 0; w < 2; ++w) {
+            const double g0 = couette_dsmc__gmax0(c, w == 0 ? 2 : 1);
+            const double pairs = w == 0 ? 0.5 * (double)c->N2 * (double)(c->N2 - 1) * K22 : (double)c->N1 * (double)c->N2 * K12;
+            const double gcap = pairs * 4 * vcap > big ? big / pairs : 4 * vcap;
+            for (I = 0; I <= M; ++I) {
+                const double g = gm[w * (M + 1) + I];
+                if (I == M || s->step == 0 ? g != g0 : !(g >= g0 && g <= gcap))
+                    return couette_dsmc__why(msg, len, COUETTE_DSMC_EFORMAT, "g_max of cell %d (%s) = %g outside [%g, %g]",
+                                             I, w == 0 ? "gas-gas" : "impurity-gas", g, g0, I == M || s->step == 0 ? g0 : gcap);
+            }
+        }
+    }
+    return COUETTE_DSMC_OK;
+}
+
+/* header, then the state in mem (a copy of the block); mem = NULL: the header only */
+static int couette_dsmc__validate(const void *buf, size_t size, void *mem, size_t memsize, char *msg, size_t len)
 {
     couette_dsmc hdr;
-    uint64_t h;
-    if (!buf || size < sizeof hdr + 8) return COUETTE_DSMC_EFORMAT;
-    COUETTE_DSMC_MEMCPY(&hdr, buf, sizeof hdr);
-    if (hdr.magic != COUETTE_DSMC__MAGIC || hdr.version != COUETTE_DSMC_FORMAT_VERSION) return COUETTE_DSMC_EFORMAT;
-    if (hdr.block_size + 8 != size) return COUETTE_DSMC_EFORMAT;
-    if (couette_dsmc_config_check(&hdr.cfg, 0, 0) != COUETTE_DSMC_OK) return COUETTE_DSMC_EFORMAT;
-    if (couette_dsmc__layout(&hdr.cfg, 0) != hdr.block_size) return COUETTE_DSMC_EFORMAT;
-    COUETTE_DSMC_MEMCPY(&h, (const char *)buf + hdr.block_size, 8);
-    if (h != couette_dsmc__hash(buf, (size_t)hdr.block_size)) return COUETTE_DSMC_EFORMAT;
-    return COUETTE_DSMC_OK;
+    int st = couette_dsmc__check_header(buf, size, &hdr, msg, len);
+    if (st != COUETTE_DSMC_OK) return st;
+    if (!mem) return couette_dsmc__why(msg, len, COUETTE_DSMC_EINVAL, "header valid; no memory given to check the state in");
+    if (memsize < hdr.block_size)
+        return couette_dsmc__why(msg, len, COUETTE_DSMC_ENOMEM, "%llu bytes of memory, the state needs %llu",
+                                 (unsigned long long)memsize, (unsigned long long)hdr.block_size);
+    {
+        uintptr_t a = (uintptr_t)buf, m = (uintptr_t)mem;
+        if (m < a + size && a < m + (size_t)hdr.block_size)
+            return couette_dsmc__why(msg, len, COUETTE_DSMC_EINVAL, "the memory overlaps the image");
+    }
+    COUETTE_DSMC_MEMCPY(mem, buf, (size_t)hdr.block_size);
+    st = couette_dsmc__check_state((couette_dsmc *)mem, buf, msg, len);
+    if (st != COUETTE_DSMC_OK) ((couette_dsmc *)mem)->magic = 0;   /* no usable state */
+    return st;
 }
 
 COUETTE_DSMC_DEF int couette_dsmc_checkpoint_config(const void *buf, size_t size, couette_dsmc_config *c)
 {
-    int st = couette_dsmc__check_image(buf, size);
+    couette_dsmc hdr;
+    int st = couette_dsmc__check_header(buf, size, &hdr, 0, 0);
     if (st != COUETTE_DSMC_OK) return st;
-    if (c) {
-        couette_dsmc hdr;
-        COUETTE_DSMC_MEMCPY(&hdr, buf, sizeof hdr);
-        *c = hdr.cfg;
-    }
+    if (c) *c = hdr.cfg;
     return COUETTE_DSMC_OK;
+}
+
+COUETTE_DSMC_DEF int couette_dsmc_checkpoint_check(const void *buf, size_t size, void *mem, size_t memsize,
+                                                   char *msg, size_t msglen)
+{
+    if (msg && msglen) msg[0] = '\0';
+    return couette_dsmc__validate(buf, size, mem, memsize, msg, msglen);
 }
 
 COUETTE_DSMC_DEF int couette_dsmc_checkpoint_load(const void *buf, size_t size, void *mem, size_t memsize,
                                                   couette_dsmc_fill_fn fill, void *fill_state, couette_dsmc **out)
 {
     couette_dsmc *s;
-    int st = couette_dsmc__check_image(buf, size);
+    int st = couette_dsmc__validate(buf, size, out ? mem : 0, memsize, 0, 0);
     if (st != COUETTE_DSMC_OK) return st;
-    if (!mem || !out) return COUETTE_DSMC_EINVAL;
-    if (memsize + 8 < size) return COUETTE_DSMC_ENOMEM;
-    COUETTE_DSMC_MEMCPY(mem, buf, size - 8);
     s = (couette_dsmc *)mem;
     s->fill = fill;
     s->fill_state = fill_state;
