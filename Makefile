@@ -25,7 +25,8 @@ $(B)/couette-sim: examples/simulate.c $(HDR) $(DHDR) | $(B)
 
 # ---- tests: C99 and C11 with warnings as errors, ASan+UBSan, link tests ----
 TESTS := $(B)/test_c99 $(B)/test_c11 $(B)/test_sanitize $(B)/test_link $(B)/test_static \
-         $(B)/test_simd $(B)/test_dsmc $(B)/test_dsmc_c11_quick $(B)/test_dsmc_sanitize_quick tests/test_cli.sh
+         $(B)/test_simd $(B)/test_dsmc $(B)/test_dsmc_c11_quick $(B)/test_dsmc_sanitize_quick \
+         $(B)/fuzz_checkpoint tests/test_cli.sh
 
 $(B)/test_c99: tests/test_couette.c $(HDR) $(TESTHDR) | $(B)
 	$(CC) $(CFLAGS) -std=c99 $(WARN) -o $@ $< $(LDLIBS)
@@ -49,6 +50,9 @@ $(B)/test_dsmc_c11: tests/test_dsmc.c tests/check.h $(HDR) $(DHDR) | $(B)
 	$(CC) $(CFLAGS) -std=c11 $(WARN) -o $@ $< $(LDLIBS)
 $(B)/test_dsmc_sanitize: tests/test_dsmc.c tests/check.h $(HDR) $(DHDR) | $(B)
 	$(CC) $(SAN) -O2 -std=c99 $(WARN) -o $@ $< $(LDLIBS)
+# hostile checkpoints: targeted and random corruptions must be refused, never crash
+$(B)/fuzz_checkpoint: tests/fuzz_checkpoint.c tests/check.h $(DHDR) | $(B)
+	$(CC) $(SAN) -std=c99 $(WARN) -o $@ $< $(LDLIBS)
 $(B)/test_dsmc_c11_quick: $(B)/test_dsmc_c11
 	printf '#!/bin/sh\nexec %s quick\n' "$$(pwd)/$<" > $@ && chmod +x $@
 $(B)/test_dsmc_sanitize_quick: $(B)/test_dsmc_sanitize
