@@ -55,7 +55,8 @@ static void usage(FILE *f)
         "  --macro K            layers per macro-cell in the profiles files [5]\n"
         "  --snapshot T:FILE    write the instantaneous profiles at time T (TSV) to FILE\n"
         "                       (repeatable, up to 16)\n"
-        "  --checkpoint FILE    save the state to FILE periodically and on Ctrl-C\n"
+        "  --checkpoint FILE    save the state to FILE at the start, periodically and on\n"
+        "                       Ctrl-C (exit status 2 at once if FILE cannot be written)\n"
         "  --checkpoint-every S seconds between checkpoints [600]\n"
         "  --resume FILE        continue from a checkpoint (its configuration is used)\n"
         "  --quiet              no progress line\n"
@@ -355,8 +356,9 @@ int main(int argc, char **argv)
         int st;
         if (!buf) { fprintf(stderr, "couette-sim: cannot read '%s': %s\n", resume, strerror(errno)); return 1; }
         st = couette_dsmc_checkpoint_config(buf, n, &c);
-        if (st != COUETTE_DSMC_OK) {
-            fprintf(stderr, "couette-sim: '%s' is not a usable checkpoint: %s\n", resume, couette_dsmc_strerror(st));
+        if (st != COUETTE_DSMC_OK) {                  /* the header's reason */
+            couette_dsmc_checkpoint_check(buf, n, 0, 0, msg, sizeof msg);
+            fprintf(stderr, "couette-sim: '%s' is not a usable checkpoint: %s\n", resume, msg);
             free(buf);
             return 1;
         }
@@ -366,8 +368,14 @@ int main(int argc, char **argv)
         mem = malloc(need);
         if (!mem) { fprintf(stderr, "couette-sim: out of memory (%zu bytes)\n", need); free(buf); return 1; }
         st = couette_dsmc_checkpoint_load(buf, n, mem, need, 0, 0, &sim);
+        if (st != COUETTE_DSMC_OK) {                  /* the state's reason */
+            couette_dsmc_checkpoint_check(buf, n, mem, need, msg, sizeof msg);
+            fprintf(stderr, "couette-sim: '%s' is not a usable checkpoint: %s\n", resume, msg);
+            free(buf);
+            free(mem);
+            return 1;
+        }
         free(buf);
-        if (st != COUETTE_DSMC_OK) { fprintf(stderr, "couette-sim: cannot resume: %s\n", couette_dsmc_strerror(st)); return 1; }
     } else {
         size_t need;
         int st;
@@ -382,6 +390,13 @@ int main(int argc, char **argv)
         if (!mem) { fprintf(stderr, "couette-sim: out of memory (%zu bytes)\n", need); return 1; }
         st = couette_dsmc_init(mem, need, &c, 0, 0, &sim);
         if (st != COUETTE_DSMC_OK) { fprintf(stderr, "couette-sim: %s\n", couette_dsmc_strerror(st)); return 1; }
+    }
+
+    /* a checkpoint that cannot be written is found out now, not after the run */
+    if (ckpt && !save_checkpoint(ckpt, sim)) {
+        fprintf(stderr, "couette-sim: --checkpoint '%s' is not writable; nothing run\n", ckpt);
+        free(mem);
+        return 2;
     }
 
     signal(SIGINT, on_signal);

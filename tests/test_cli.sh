@@ -1,9 +1,12 @@
 #!/bin/sh
 # Command-line tests of build/couette-sim: usage errors, output format, profiles,
 # and that an interrupted (SIGINT) or killed (SIGKILL) run resumed from its
-# checkpoint prints exactly what the uninterrupted run prints.
-# Run from the repository root (make test does). Closes with "N passed, N failed".
+# checkpoint prints exactly what the uninterrupted run prints; unusable, hostile
+# and unwritable checkpoints.
+# Run from the repository root after make test's build (the hostile checkpoint is
+# made by build/fuzz_checkpoint). Closes with "N passed, N failed".
 SIM=${SIM:-build/couette-sim}
+FUZZ=${FUZZ:-build/fuzz_checkpoint}
 T=$(mktemp -d "${TMPDIR:-/tmp}/couette-cli.XXXXXX")
 trap 'rm -rf "$T"' EXIT
 pass=0; fail=0
@@ -86,6 +89,28 @@ $SIM --resume "$T/foreign" >"$T/out" 2>"$T/err"; rc=$?
 check "[ $rc -eq 1 ] && grep -q 'not a usable checkpoint' '$T/err'" "foreign file: exit $rc"
 $SIM --resume "$T/missing" >"$T/out" 2>"$T/err"; rc=$?
 check "[ $rc -eq 1 ] && [ -s '$T/err' ]" "missing file: exit $rc"
+
+# a hostile checkpoint (checksum right, one particle at y = 1e6): the reason, exit 1
+SMALL="--N2 2000 --N1 2000 --t-transient 0.3 --t-average 0.6 --batches 2 --quiet"
+$SIM $SMALL --checkpoint "$T/h.ckpt" >"$T/h.tsv" 2>"$T/err"; rc=$?
+check "[ $rc -eq 0 ] && [ -s '$T/h.ckpt' ]" "small run with a checkpoint: exit $rc, $(cat "$T/err")"
+$SIM --resume "$T/h.ckpt" --quiet >"$T/out" 2>"$T/err"; rc=$?
+check "[ $rc -eq 0 ] && cmp -s '$T/h.tsv' '$T/out'" "resuming a finished run: exit $rc, $(cat "$T/err")"
+if "$FUZZ" hostile "$T/h.ckpt" "$T/hostile.ckpt" 2>"$T/err"; then
+    $SIM --resume "$T/hostile.ckpt" >"$T/out" 2>"$T/err"; rc=$?
+    check "[ $rc -eq 1 ] && [ ! -s '$T/out' ] && grep -q 'not a usable checkpoint: particle 0 of species 2 outside the walls (y = 1e+06)' '$T/err'" \
+          "hostile checkpoint: exit $rc, $(cat "$T/err")"
+else
+    bad "no hostile checkpoint from '$FUZZ hostile' (is it built?): $(cat "$T/err")"
+fi
+
+# --checkpoint where it cannot be written (missing directory, a file as directory):
+# exit 2 before the first step, not at the end of the run
+: > "$T/afile"
+for ck in "$T/nodir/x.ckpt" "$T/afile/x.ckpt"; do
+    $SIM --N2 20000 --N1 20000 --t-average 200 --quiet --checkpoint "$ck" >"$T/out" 2>"$T/err"; rc=$?
+    check "[ $rc -eq 2 ] && [ ! -s '$T/out' ] && grep -q 'not writable; nothing run' '$T/err'" "unwritable --checkpoint '$ck': exit $rc, $(cat "$T/err")"
+done
 
 echo "$pass passed, $fail failed"
 [ "$fail" -eq 0 ]
