@@ -355,7 +355,9 @@ static void check_replay(const couette_dsmc_config *c, long stop)
     buf = malloc(ck);
     mr = malloc(n);
     CHECK(couette_dsmc_checkpoint_save(b, buf, ck) == COUETTE_DSMC_OK, "save");
+    r = 0;
     CHECK(couette_dsmc_checkpoint_load(buf, ck, mr, n, 0, 0, &r) == COUETTE_DSMC_OK, "load");
+    if (!r) { free(buf); free(ma); free(mb); free(mr); return; }
     run_all(r);
     run_all(b);
     CHECK(memcmp(a, b, n) == 0, "same seed, same parameters: bitwise the same state");
