@@ -314,8 +314,8 @@ COUETTE_DSMC_DEF void couette_xoshiro256_fill(void *g, uint64_t *buf, size_t n);
 #define COUETTE_DSMC__NRNG 1024
 #define COUETTE_DSMC__NSAMP 12               /* sampled moments per layer */
 #define COUETTE_DSMC__ACC 8                  /* per-step moments n, v, v^2 per layer (padded) */
-#define COUETTE_DSMC__DEBT 8                 /* a layer's relaxation noise, momentum [3] and energy,
-                                                and its map's correction, f s (0: none), delta [3] */
+#define COUETTE_DSMC__DEBT 2                 /* a layer's relaxation energy noise and its drag
+                                                map's corrected factor f s (0: none) */
 #define COUETTE_DSMC__ALIGN 64
 #define COUETTE_DSMC__FINITE(x) ((x) - (x) == 0.0)
 
@@ -610,24 +610,26 @@ static double couette_dsmc__keep(const couette_dsmc *s, int sp, int I)
 }
 
 /* ---------------------------------------------------------------------------------
-   Relaxation without noise in the layers' momentum and energy. A relaxation replaces
-   a particle's velocity by a draw: it conserves the layer's momentum and energy (or,
-   for the impurity, exchanges the model's amounts with the gas) only on average. The
-   realized minus the expected change of each layer's momentum and energy, summed over
-   its relaxations of a step, is a random walk in those conserved quantities (in a
-   periodic elastic box the energy wandered by 20 % in 300 tau-bar at 100 particles a
-   layer); with walls it feeds the slow hydrodynamic modes, whose relaxation time
-   grows as L^2: a noise a real gas does not have. Here it is paid back in the next
-   step: each layer keeps the noise of its relaxations (couette_dsmc__relax adds the
-   realized change relative to the drag map, this routine subtracts the expected one,
-   both relative to the same map), and the next step's drag map of the layer,
-   v -> u + f (v - u), becomes v -> u + f s (v - u) + delta, with delta = -P_noise/(N m)
-   and s chosen so that the layer's energy changes by -E_noise: every particle of the
-   layer shares the correction (delta ~ v_th/N per relaxation, s - 1 ~ 1/N), no
-   velocity is drawn differently, and the map costs nothing per particle. What cannot
-   be paid (a layer with too few particles, or s^2 outside [1/4, 4]) is carried over.
-   Momentum and energy are then conserved to rounding by the relaxations, and the
-   model's averages are unchanged.
+   Relaxation without noise in the layers' energy. A relaxation replaces a particle's
+   velocity by a draw: it conserves the layer's energy (or, for the impurity, exchanges
+   the model's amount with the gas) only on average. The realized minus the expected
+   change of each layer's energy, summed over its relaxations of a step, is a random
+   walk in a conserved quantity (in a periodic elastic box the energy wandered by 20 %
+   in 300 tau-bar at 100 particles a layer); with walls it feeds the slow thermal
+   modes, whose relaxation time grows as L^2: a noise a real gas does not have. Here it
+   is paid back in the next step: each layer keeps the noise of its relaxations
+   (couette_dsmc__relax adds the realized change relative to the drag map, this routine
+   subtracts the expected one, relative to the same map), and the next step's drag map
+   of the layer, v -> u + f (v - u), becomes v -> u + f s (v - u), s chosen so that the
+   layer's energy changes by -E_noise: all its particles share the correction
+   (s - 1 ~ 1/N a relaxation), no velocity is drawn differently, and it costs nothing
+   per particle. What cannot be paid (a layer with too few particles, s^2 outside
+   [1/4, 4]) is carried over. The relaxations then conserve energy to rounding, and
+   the model's averages are unchanged. The momentum noise is left alone: paying it back
+   the same way (a shift of the layer's velocities one step later, after the relaxed
+   particle has flown on) moves momentum over a flight and made the normal stresses
+   anisotropic at equilibrium (P_yy - P_xx = +1 % at 25 particles a layer; the energy
+   correction alone leaves them isotropic and removed the -1.2 % temperature bias there).
    --------------------------------------------------------------------------------- */
 static void couette_dsmc__correct(couette_dsmc *s, int sp, int pay)
 {
@@ -642,24 +644,22 @@ static void couette_dsmc__correct(couette_dsmc *s, int sp, int pay)
         double *q = D + COUETTE_DSMC__DEBT * I, N = a[0], u[3], f = F[I].f, g[3], p, ev[3], ev2, sv2;
         g[0] = F[I].gx; g[1] = F[I].gy; g[2] = F[I].gz;   /* the model's own drag map */
         for (j = 0; j < 3; ++j) u[j] = N > 0 ? a[1 + j] / N : 0.0;
-        if (pay) {                                         /* the shift and the scale */
-            double del[3], s2, ud = 0, dd = 0, K = 0.5 * m * (a[4] - N * (u[0] * u[0] + u[1] * u[1] + u[2] * u[2]));
-            q[4] = q[5] = q[6] = q[7] = 0.0;
+        if (pay) {                                         /* the scale */
+            double K = 0.5 * m * (a[4] - N * (u[0] * u[0] + u[1] * u[1] + u[2] * u[2])), s2;
+            q[1] = 0.0;
             if (N >= 2 && K > 0 && f > 0) {
-                for (j = 0; j < 3; ++j) { del[j] = -q[j] / (N * m); ud += u[j] * del[j]; dd += del[j] * del[j]; }
-                s2 = 1.0 - (q[3] + 0.5 * N * m * (2.0 * ud + dd)) / (f * f * K);
+                s2 = 1.0 - q[0] / (f * f * K);
                 if (s2 < 0.25) s2 = 0.25;
                 if (s2 > 4.0) s2 = 4.0;
-                q[4] = f * COUETTE_DSMC_SQRT(s2);
-                q[3] += (q[4] * q[4] - f * f) * K + 0.5 * N * m * (2.0 * ud + dd);   /* what is paid */
-                for (j = 0; j < 3; ++j) { q[j] = 0.0; q[5 + j] = del[j]; }
+                q[1] = f * COUETTE_DSMC_SQRT(s2);
+                q[0] += (q[1] * q[1] - f * f) * K;         /* what is paid */
             }
         }
-        if (q[4] > 0) {                                    /* the corrected map */
-            F[I].f = q[4];
-            F[I].gx = (1.0 - q[4]) * u[0] + q[5];
-            F[I].gy = (1.0 - q[4]) * u[1] + q[6];
-            F[I].gz = (1.0 - q[4]) * u[2] + q[7];
+        if (q[1] > 0) {                                    /* the corrected map */
+            F[I].f = q[1];
+            F[I].gx = (1.0 - q[1]) * u[0];
+            F[I].gy = (1.0 - q[1]) * u[1];
+            F[I].gz = (1.0 - q[1]) * u[2];
         }
         if (!pay) continue;
         /* the model's expected change by the coming step's relaxations, relative to its
@@ -673,8 +673,7 @@ static void couette_dsmc__correct(couette_dsmc *s, int sp, int pay)
         ev[2] = R[I].uz + R[I].fh * (R[I].rz - R[I].uz);
         ev2 = ev[0] * ev[0] + ev[1] * ev[1] + ev[2] * ev[2] + d * R[I].fh * R[I].fh * R[I].sr * R[I].sr;
         sv2 = f * f * a[4] + 2.0 * f * (g[0] * a[1] + g[1] * a[2] + g[2] * a[3]) + N * (g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
-        for (j = 0; j < 3; ++j) q[j] -= p * m * (N * ev[j] - (f * a[1 + j] + N * g[j]));
-        q[3] -= p * 0.5 * m * (N * ev2 - sv2);
+        q[0] -= p * 0.5 * m * (N * ev2 - sv2);
     }
     F[c->layers] = F[c->layers - 1];
 }
@@ -860,8 +859,7 @@ static COUETTE_DSMC__COLD void couette_dsmc__relax(couette_dsmc *s, int sp, int 
     *v = R->uy + R->fh * (R->ry + R->sr * couette_dsmc__normal(s) - R->uy);
     if (s->cfg.d == 3) *w = R->uz + R->fh * (R->rz + R->sr * couette_dsmc__normal(s) - R->uz);
     /* the change against the drag map the particle would otherwise have had */
-    q[0] += m * (*x - ox); q[1] += m * (*v - oy); q[2] += m * (*w - oz);
-    q[3] += 0.5 * m * ((*x * *x + *v * *v + *w * *w) - (ox * ox + oy * oy + oz * oz));
+    q[0] += 0.5 * m * ((*x * *x + *v * *v + *w * *w) - (ox * ox + oy * oy + oz * oz));
 }
 
 static COUETTE_DSMC__COLD double couette_dsmc__wall_cold(couette_dsmc *s, int sp, double y0, double *x, double *v, double *w,
@@ -2345,11 +2343,7 @@ static int couette_dsmc__check_state(couette_dsmc *s, const void *img, char *msg
             if (boltz || I == M || (sp == 1 && c->N1 == 0)) {
                 for (k = 0; k < COUETTE_DSMC__DEBT; ++k) bad |= q[k] != 0;
             } else {
-                bad = !(couette_dsmc__within(q[0], nm) && couette_dsmc__within(q[1], nm) && couette_dsmc__within(q[2], nm) &&
-                        couette_dsmc__within(q[3], nm * vcap) && couette_dsmc__within(q[4], 2.0) && q[4] >= 0 &&
-                        couette_dsmc__within(q[5], 4 * vcap) && couette_dsmc__within(q[6], 4 * vcap) &&
-                        couette_dsmc__within(q[7], 4 * vcap)) ||
-                      (c->d == 2 && (q[2] != 0 || q[7] != 0));        /* no z motion in d = 2 */
+                bad = !(couette_dsmc__within(q[0], nm * vcap) && couette_dsmc__within(q[1], 2.0) && q[1] >= 0);
             }
             if (bad)
                 return couette_dsmc__why(msg, len, COUETTE_DSMC_EFORMAT,
@@ -2366,11 +2360,11 @@ static int couette_dsmc__check_state(couette_dsmc *s, const void *img, char *msg
             const couette_dsmc__lay *F = COUETTE_DSMC__CPTR(s, s->off_lay[sp], couette_dsmc__lay);
             const double *q = COUETTE_DSMC__CPTR(s, s->off_debt[sp], double);
             for (I = 0; I < M; ++I)
-                if (q[COUETTE_DSMC__DEBT * I + 4] != 0 && !(q[COUETTE_DSMC__DEBT * I + 4] >= 0.5 * F[I].f * (1 - 1e-12) &&
-                                                           q[COUETTE_DSMC__DEBT * I + 4] <= 2.0 * F[I].f * (1 + 1e-12)))
+                if (q[COUETTE_DSMC__DEBT * I + 1] != 0 && !(q[COUETTE_DSMC__DEBT * I + 1] >= 0.5 * F[I].f * (1 - 1e-12) &&
+                                                           q[COUETTE_DSMC__DEBT * I + 1] <= 2.0 * F[I].f * (1 + 1e-12)))
                     return couette_dsmc__why(msg, len, COUETTE_DSMC_EFORMAT,
                                              "drag correction of species %d, layer %d: %g, not within [1/2, 2] of the drag factor %g",
-                                             sp, I, q[COUETTE_DSMC__DEBT * I + 4], F[I].f);
+                                             sp, I, q[COUETTE_DSMC__DEBT * I + 1], F[I].f);
             couette_dsmc__correct(s, sp, 0);
         }
     for (sp = 1; sp <= 2; ++sp)
