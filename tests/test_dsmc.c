@@ -156,12 +156,24 @@ static void test_equilibrium(void)
     c.t_transient = 10.0; c.t_average = g_quick ? 20.0 : 60.0; c.batches = 6; c.dt = 0.01;
     s = make(&c, &mem);
     if (!s) { CHECK(0, "init"); return; }
-    run_all(s);
-    temperatures(s, 2, 1.0, T, &kurt);
-    temperatures(s, 1, c.mu, T1, &k1);
-    /* the end state is Maxwellian: isotropic, kurtosis <V^4>/<V^2>^2 = 5/3 */
+    {   /* the state is Maxwellian: isotropic, kurtosis <V^4>/<V^2>^2 = 5/3; averaged over
+           20 instants of the averaging time (one instant carries the collective flow
+           fluctuations of the layers, ~2 % here) */
+        double a[3], ak, b[3], bk;
+        int j, k;
+        T[0] = T[1] = T[2] = T1[0] = T1[1] = T1[2] = kurt = k1 = 0;
+        couette_dsmc_advance(s, (long)(c.t_transient / c.dt));
+        for (j = 0; j < 20; ++j) {
+            couette_dsmc_advance(s, (long)(c.t_average / c.dt / 20));
+            temperatures(s, 2, 1.0, a, &ak);
+            temperatures(s, 1, c.mu, b, &bk);
+            for (k = 0; k < 3; ++k) { T[k] += a[k] / 20; T1[k] += b[k] / 20; }
+            kurt += ak / 20; k1 += bk / 20;
+        }
+        run_all(s);
+    }
     {
-        double tol = 0.03;   /* the total energy fluctuates collectively, ~1% here (see below) */
+        double tol = 0.02;
         CHECK(fabs(T[0] / T[1] - 1) < tol && fabs(T[2] / T[1] - 1) < tol, "gas anisotropic: %.4f %.4f %.4f", T[0], T[1], T[2]);
         CHECK(fabs(T1[0] / T1[1] - 1) < tol && fabs(T1[2] / T1[1] - 1) < tol, "impurity anisotropic: %.4f %.4f %.4f", T1[0], T1[1], T1[2]);
         CHECK(fabs(kurt - 5.0 / 3) < 0.02 && fabs(k1 - 5.0 / 3) < 0.02, "kurtosis %.4f %.4f (5/3)", kurt, k1);
@@ -186,12 +198,16 @@ static void test_equilibrium(void)
             CHECK(fabs(mean - 1) < 4 * err + 2e-3, "species %d: <T>/T_w = %.5f +- %.5f", sp, mean, err);
         }
     }
-    /* time-averaged profiles: uniform density and temperature, no flow */
+    /* time-averaged profiles: uniform density and temperature, no flow (the layers'
+       momentum is conserved by the relaxations only on average: its random walk, damped
+       by the walls on a slow viscous time, leaves flows of ~0.01-0.03 v0 in 20 tau-bar
+       averages at 1000 particles a layer) */
     couette_dsmc_profile(s, 2, -1, 1, cell);
     {
         double tol = 0.02 * sqrt(2e5 / c.N2);
         for (I = 0; I < c.layers; ++I)
-            if (fabs(cell[I].n - 1) < tol && fabs(cell[I].T - 1) < tol && fabs(cell[I].ux) < tol / 2) ++nok;
+            if (fabs(cell[I].n - 1) < tol && fabs(cell[I].T - 1) < tol && fabs(cell[I].ux) < tol) ++nok;
+            else printf("   layer %d: n %.4f T %.4f ux %.4f (tolerance %.3g)\n", I, cell[I].n, cell[I].T, cell[I].ux, tol);
     }
     CHECK(nok == c.layers, "%d of %d layers at equilibrium (n, T, u)", nok, c.layers);
     free(mem);
