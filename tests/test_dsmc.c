@@ -342,7 +342,7 @@ static void test_haff(void)
    in bitwise the same state and give the same measurement. */
 static void check_replay(const couette_dsmc_config *c, long stop)
 {
-    couette_dsmc *a, *b, *r;
+    couette_dsmc *a, *b, *r = 0;
     void *ma, *mb, *mr, *buf;
     size_t n = couette_dsmc_memory_size(c), ck;
     couette_dsmc_bulk ba, br;
@@ -356,6 +356,7 @@ static void check_replay(const couette_dsmc_config *c, long stop)
     mr = malloc(n);
     CHECK(couette_dsmc_checkpoint_save(b, buf, ck) == COUETTE_DSMC_OK, "save");
     CHECK(couette_dsmc_checkpoint_load(buf, ck, mr, n, 0, 0, &r) == COUETTE_DSMC_OK, "load");
+    if (!r) { free(buf); free(ma); free(mb); free(mr); return; }
     run_all(r);
     run_all(b);
     CHECK(memcmp(a, b, n) == 0, "same seed, same parameters: bitwise the same state");
