@@ -1593,18 +1593,33 @@ COUETTE_DSMC_DEF int couette_dsmc_measure(const couette_dsmc *s, double frac, co
    Checkpoints: the block, then a 64-bit checksum of it (a word-wise FNV-style hash;
    it detects truncation and corruption, it is not cryptographic).
    --------------------------------------------------------------------------------- */
-static uint64_t couette_dsmc__hash(const void *p, size_t n)
+#define COUETTE_DSMC__HASH0 0xcbf29ce484222325ULL
+
+/* the hash state h after n more whole words at b */
+static uint64_t couette_dsmc__hash_words(uint64_t h, const unsigned char *b, size_t n)
 {
-    const unsigned char *b = (const unsigned char *)p;
-    uint64_t h = 0xcbf29ce484222325ULL, w;
-    size_t i = 0;
-    for (; i + 8 <= n; i += 8) {
-        COUETTE_DSMC_MEMCPY(&w, b + i, 8);
+    uint64_t w;
+    size_t i;
+    for (i = 0; i < n; ++i) {
+        COUETTE_DSMC_MEMCPY(&w, b + 8 * i, 8);
         h = (h ^ w) * 0x100000001b3ULL;
         h ^= h >> 29;
     }
-    for (; i < n; ++i) h = (h ^ b[i]) * 0x100000001b3ULL;
+    return h;
+}
+
+/* the state after the words, then the bytes left and the final mix */
+static uint64_t couette_dsmc__hash_end(uint64_t h, const unsigned char *b, size_t n)
+{
+    size_t i;
+    for (i = n / 8 * 8; i < n; ++i) h = (h ^ b[i]) * 0x100000001b3ULL;
     return h ^ (h >> 32);
+}
+
+static uint64_t couette_dsmc__hash(const void *p, size_t n)
+{
+    const unsigned char *b = (const unsigned char *)p;
+    return couette_dsmc__hash_end(couette_dsmc__hash_words(COUETTE_DSMC__HASH0, b, n / 8), b, n);
 }
 
 COUETTE_DSMC_DEF size_t couette_dsmc_checkpoint_size(const couette_dsmc *s)
@@ -1653,7 +1668,9 @@ static int couette_dsmc__why(char *msg, size_t len, int status, const char *fmt,
     return status;
 }
 
-static int couette_dsmc__check_header(const void *buf, size_t size, couette_dsmc *hdr, char *msg, size_t len)
+/* the header of an image; with_hash = 0: all but its checksum (the state check
+   computes it along the way) */
+static int couette_dsmc__check_header(const void *buf, size_t size, couette_dsmc *hdr, int with_hash, char *msg, size_t len)
 {
     char why[128];
     size_t need;
@@ -1678,7 +1695,8 @@ static int couette_dsmc__check_header(const void *buf, size_t size, couette_dsmc
         return couette_dsmc__why(msg, len, COUETTE_DSMC_EFORMAT, "%llu bytes, the configuration's checkpoint has %llu (truncated?)",
                                  (unsigned long long)size, (unsigned long long)(need + 8));
     COUETTE_DSMC_MEMCPY(&h, (const char *)buf + need, 8);
-    if (h != couette_dsmc__hash(buf, need)) return couette_dsmc__why(msg, len, COUETTE_DSMC_EFORMAT, "checksum mismatch (corrupted)");
+    if (with_hash && h != couette_dsmc__hash(buf, need))
+        return couette_dsmc__why(msg, len, COUETTE_DSMC_EFORMAT, "checksum mismatch (corrupted)");
     return COUETTE_DSMC_OK;
 }
 
@@ -1740,9 +1758,12 @@ static int couette_dsmc__within(double x, double bound)
     return COUETTE_DSMC__FINITE(x) && COUETTE_DSMC_FABS(x) <= bound;
 }
 
-/* The state s, a copy of the image img (block only), against what init and advance
-   can build; recomputes the derived arrays in s (equal to img's when it passes). */
-static int couette_dsmc__check_state(couette_dsmc *s, const void *img, char *msg, size_t len)
+/* Copies the image img (block only; its header already in s) into s and checks it
+   against what init and advance can build, with one pass over the particles; the
+   derived arrays are recomputed in s (equal to img's when it passes). The image's
+   hash advances alongside (*hw words of it done, state *h_). */
+static int couette_dsmc__check_state(couette_dsmc *s, const unsigned char *img, uint64_t *h_, size_t *hw,
+                                     char *msg, size_t len)
 {
     const couette_dsmc_config *c = &s->cfg;
     const int M = c->layers, boltz = c->model == COUETTE_DSMC_BOLTZMANN;
@@ -1753,16 +1774,17 @@ static int couette_dsmc__check_state(couette_dsmc *s, const void *img, char *msg
        summed over a layer, v^3 in the sampled heat flux) to Inf and then NaN, which
        reaches the positions and the layer index, and grow g_max past what the NTC
        candidate count (a long) can hold. */
-    const double vcap = 1e6 * (1.0 + c->U);
+    const double vcap = 1e6 * (1.0 + c->U) < 1e300 ? 1e6 * (1.0 + c->U) : 1e300;
     /* the largest -log(u) and Box-Muller radius sqrt(-2 log u) of a uniform u in
        (0, 1] with 53 bits (u >= 2^-53), with room for rounding */
     const double umin = 1.0 / 9007199254740992.0, emax = -COUETTE_DSMC_LOG(umin) * (1.0 + 1e-12);
     const double rmax = COUETTE_DSMC_SQRT(-2.0 * COUETTE_DSMC_LOG(umin)) * (1.0 + 1e-12);
-    const unsigned char *bytes = (const unsigned char *)s;
+    unsigned char *bytes = (unsigned char *)s;
     couette_dsmc r;                            /* what init derives from the configuration */
     couette_dsmc__span sp_[32];
     int sp, k, b, I, ns, st;
     long j;
+    const size_t words = (size_t)s->block_size / 8;
 
     /* layout and the scalars derived from the configuration */
     COUETTE_DSMC_MEMSET(&r, 0, sizeof r);
@@ -1826,6 +1848,88 @@ static int couette_dsmc__check_state(couette_dsmc *s, const void *img, char *msg
                                      sp, z, e, boltz ? " (0 in the Boltzmann mode)" : "");
     }
 
+    /* the image but the particles, which follow block by block */
+    {
+        size_t from = sizeof(couette_dsmc);
+        for (sp = 1; sp <= 2; ++sp) {
+            COUETTE_DSMC_MEMCPY(bytes + from, img + from, s->off_p[sp][0] - from);
+            from = s->off_lay[sp];
+        }
+        COUETTE_DSMC_MEMCPY(bytes + from, img + from, (size_t)s->block_size - from);
+    }
+    /* Boltzmann cell starts (the pass below reads the index arrays through them):
+       from 0 to n, monotone, the unused last entry 0; all zero before the first
+       step and for an empty species, as is the index array at step 0 */
+    if (boltz)
+        for (sp = 1; sp <= 2; ++sp) {
+            const long n = sp == 1 ? c->N1 : c->N2;
+            const int32_t *st0 = COUETTE_DSMC__CPTR(s, s->off_start[sp], int32_t);
+            const int32_t *ix = COUETTE_DSMC__CPTR(s, s->off_idx[sp], int32_t);
+            int ok = st0[0] == 0 && st0[M + 1] == 0 && st0[M] == (s->step > 0 ? n : 0);
+            for (I = 0; ok && I < M; ++I) ok = st0[I] <= st0[I + 1] && (s->step > 0 || st0[I] == 0);
+            for (j = 0; ok && s->step == 0 && j < n; ++j) ok = ix[j] == 0;
+            if (!ok)
+                return couette_dsmc__why(msg, len, COUETTE_DSMC_EFORMAT,
+                                         "cell index arrays of species %d are not the particles sorted by cell (cell starts)", sp);
+        }
+
+    /* Particles, one at a time: copied, inside the walls, velocities finite and under
+       the cap (v_z = 0 in d = 2); tallied into the per-step moments as the pass does
+       (after step 0); in the Boltzmann mode matched with the cell lists as the
+       counting sort of couette_dsmc__cells fills them, its cursors kept in the
+       fields' memory (recomputed below). The image's hash advances alongside, four
+       words a particle: a chain of multiplies, it leaves the processor free for
+       the rest, which then costs next to nothing. */
+    for (sp = 1; sp <= 2; ++sp) {
+        const long n = sp == 1 ? c->N1 : c->N2;
+        const int tally = s->step > 0, cells = boltz && s->step > 0 && n > 0;
+        const int32_t *st0 = boltz ? COUETTE_DSMC__CPTR(s, s->off_start[sp], int32_t) : 0;
+        const int32_t *ix = boltz ? COUETTE_DSMC__CPTR(s, s->off_idx[sp], int32_t) : 0;
+        const unsigned char *src[4];
+        long *cur = COUETTE_DSMC__PTR(s, s->off_lay[sp], long);
+        uint64_t hh = *h_;
+        size_t hp = *hw;
+        couette_dsmc__pass_ctx P;
+        couette_dsmc__ctx(s, sp, &P);
+        for (k = 0; k < 4; ++k) src[k] = img + s->off_p[sp][k];
+        COUETTE_DSMC_MEMSET(P.acc, 0, (size_t)(M + 1) * COUETTE_DSMC__ACC * sizeof(double));
+        if (cells) for (I = 0; I < M; ++I) cur[I] = st0[I];
+        for (j = 0; j < n; ++j) {
+            double y, x, v, w;
+            if (hp + 4 <= words) {       /* always, the particles being 4 of the words */
+                hh = couette_dsmc__hash_words(hh, img + 8 * hp, 4);
+                hp += 4;
+            }
+            COUETTE_DSMC_MEMCPY(&y, src[0] + 8 * j, 8); COUETTE_DSMC_MEMCPY(&x, src[1] + 8 * j, 8);
+            COUETTE_DSMC_MEMCPY(&v, src[2] + 8 * j, 8); COUETTE_DSMC_MEMCPY(&w, src[3] + 8 * j, 8);
+            P.Y[j] = y; P.VX[j] = x; P.VY[j] = v; P.VZ[j] = w;
+            if (!(y >= -h && y <= h))
+                return couette_dsmc__why(msg, len, COUETTE_DSMC_EFORMAT, "particle %ld of species %d outside the walls (y = %g)", j, sp, y);
+            if (!(COUETTE_DSMC_FABS(x) <= vcap && COUETTE_DSMC_FABS(v) <= vcap && COUETTE_DSMC_FABS(w) <= vcap))
+                return couette_dsmc__why(msg, len, COUETTE_DSMC_EFORMAT,
+                                         "particle %ld of species %d: velocity (%g, %g, %g) not finite or beyond the cap %g", j, sp, x, v, w, vcap);
+            if (c->d == 2 && w != 0)
+                return couette_dsmc__why(msg, len, COUETTE_DSMC_EFORMAT, "particle %ld of species %d: v_z = %g in d = 2", j, sp, w);
+            if (tally) couette_dsmc__tally(&P, j, j + 1, 0);
+            if (cells) {
+                int J = (int)((y + P.h) * P.inv_dy);
+                long q;
+                if (J >= M) J = M - 1;
+                q = cur[J];
+                if (q >= st0[J + 1] || ix[q] != j)
+                    return couette_dsmc__why(msg, len, COUETTE_DSMC_EFORMAT,
+                                             "cell index arrays of species %d are not the particles sorted by cell (particle %ld)", sp, j);
+                cur[J] = q + 1;
+            }
+        }
+        *h_ = hh; *hw = hp;
+        for (k = 0; k < 4; ++k) {              /* the padding after each array */
+            size_t a0 = s->off_p[sp][k] + (size_t)n * sizeof(double), e = k < 3 ? s->off_p[sp][k + 1] : s->off_lay[sp];
+            COUETTE_DSMC_MEMCPY(bytes + a0, img + a0, e - a0);
+        }
+        if (tally) couette_dsmc__fold(P.acc, M, COUETTE_DSMC__ACC);
+    }
+
     /* padding: the alignment gaps between the arrays are zero */
     ns = couette_dsmc__spans(s, sp_);
     for (k = 0; k < ns; ++k) {
@@ -1834,23 +1938,6 @@ static int couette_dsmc__check_state(couette_dsmc *s, const void *img, char *msg
             if (bytes[a])
                 return couette_dsmc__why(msg, len, COUETTE_DSMC_EFORMAT, "nonzero padding byte at %llu, after the %s array",
                                          (unsigned long long)a, sp_[k].name);
-    }
-
-    /* particles */
-    for (sp = 1; sp <= 2; ++sp) {
-        const long n = sp == 1 ? c->N1 : c->N2;
-        const double *Y = COUETTE_DSMC__CPTR(s, s->off_p[sp][0], double), *VX = COUETTE_DSMC__CPTR(s, s->off_p[sp][1], double);
-        const double *VY = COUETTE_DSMC__CPTR(s, s->off_p[sp][2], double), *VZ = COUETTE_DSMC__CPTR(s, s->off_p[sp][3], double);
-        for (j = 0; j < n; ++j) {
-            if (!(Y[j] >= -h && Y[j] <= h))
-                return couette_dsmc__why(msg, len, COUETTE_DSMC_EFORMAT, "particle %ld of species %d outside the walls (y = %g)", j, sp, Y[j]);
-            if (!(couette_dsmc__within(VX[j], vcap) && couette_dsmc__within(VY[j], vcap) && couette_dsmc__within(VZ[j], vcap)))
-                return couette_dsmc__why(msg, len, COUETTE_DSMC_EFORMAT,
-                                         "particle %ld of species %d: velocity (%g, %g, %g) not finite or beyond the cap %g",
-                                         j, sp, VX[j], VY[j], VZ[j], vcap);
-            if (c->d == 2 && VZ[j] != 0)
-                return couette_dsmc__why(msg, len, COUETTE_DSMC_EFORMAT, "particle %ld of species %d: v_z = %g in d = 2", j, sp, VZ[j]);
-        }
     }
 
     /* sampled moments: whole counts summing to N samples over the layers, the y = +L/2
@@ -1889,55 +1976,36 @@ static int couette_dsmc__check_state(couette_dsmc *s, const void *img, char *msg
                                          "sampled counts of batch %d, species %d sum to %.17g, not N x samples = %.17g", b, sp, tot, want);
         }
 
-    /* Derived from the particles, recomputed in s by the stepper's code and compared
-       with the image bitwise: the per-step moments (as init's accumulation at step 0,
-       else as the pass's tally in particle order and its fold of y = +L/2) and the
-       fields. In the Boltzmann mode the pass tallies before the collisions, so only
-       the counts are the particles'; the rest must be finite and bounded. */
+    /* Derived from the particles, recomputed in s by the stepper's code (the tally
+       above; init's accumulation at step 0) and compared with the image bitwise: the
+       per-step moments, then the fields. In the Boltzmann mode the pass tallies
+       before the collisions, so only the counts are the particles'; the rest must be
+       finite and bounded. */
     for (sp = 2; sp >= 1; --sp) {
-        const long n = sp == 1 ? c->N1 : c->N2;
         const size_t row = COUETTE_DSMC__ACC * sizeof(double);
         double *acc = COUETTE_DSMC__PTR(s, s->off_acc[sp], double);
-        const unsigned char *ia = (const unsigned char *)img + s->off_acc[sp];
+        const unsigned char *ia = img + s->off_acc[sp];
         if (s->step == 0) couette_dsmc__accumulate(s, sp);
-        else {
-            couette_dsmc__pass_ctx P;
-            couette_dsmc__ctx(s, sp, &P);
-            COUETTE_DSMC_MEMSET(acc, 0, (size_t)(M + 1) * row);
-            if (n > 0) couette_dsmc__tally(&P, 0, n, 0);
-            couette_dsmc__fold(acc, M, COUETTE_DSMC__ACC);
-        }
         if (!boltz || s->step == 0) {
             for (I = 0; I <= M; ++I)
                 if (COUETTE_DSMC_MEMCMP(acc + COUETTE_DSMC__ACC * I, ia + row * I, row) != 0)
                     return couette_dsmc__why(msg, len, COUETTE_DSMC_EFORMAT,
                                              "per-step moments of species %d, layer %d, inconsistent with the particles", sp, I);
-        } else {
-            for (I = 0; I <= M; ++I) {
-                double a[COUETTE_DSMC__ACC], b1, b2;
-                COUETTE_DSMC_MEMCPY(a, ia + row * I, row);
-                b1 = 2 * a[0] * vcap; b2 = 3 * b1 * vcap;
-                if (a[0] != acc[COUETTE_DSMC__ACC * I])
-                    return couette_dsmc__why(msg, len, COUETTE_DSMC_EFORMAT,
-                                             "per-step count of species %d, layer %d, is %g, the particles give %g", sp, I, a[0], acc[COUETTE_DSMC__ACC * I]);
-                if (!(couette_dsmc__within(a[1], b1) && couette_dsmc__within(a[2], b1) && couette_dsmc__within(a[3], b1) &&
-                      couette_dsmc__within(a[4], b2) && a[4] >= 0 && a[5] == 0 && a[6] == 0 && a[7] == 0 &&
-                      (I < M || (a[1] == 0 && a[2] == 0 && a[3] == 0 && a[4] == 0))))
-                    return couette_dsmc__why(msg, len, COUETTE_DSMC_EFORMAT,
-                                             "per-step moments of species %d, layer %d: not finite, beyond the cap or misplaced", sp, I);
-            }
+            continue;
         }
-        if (boltz) {   /* the cell lists: the stepper's sort of these particles (none at step 0) */
-            const size_t ib = (size_t)n * sizeof(int32_t), sb = (size_t)(M + 2) * sizeof(int32_t);
-            COUETTE_DSMC_MEMSET(COUETTE_DSMC__PTR(s, s->off_idx[sp], char), 0, ib);
-            COUETTE_DSMC_MEMSET(COUETTE_DSMC__PTR(s, s->off_start[sp], char), 0, sb);
-            if (s->step > 0 && n > 0) couette_dsmc__cells(s, sp);
-            if (COUETTE_DSMC_MEMCMP(COUETTE_DSMC__PTR(s, s->off_start[sp], char), (const char *)img + s->off_start[sp], sb) != 0 ||
-                COUETTE_DSMC_MEMCMP(COUETTE_DSMC__PTR(s, s->off_idx[sp], char), (const char *)img + s->off_idx[sp], ib) != 0)
+        for (I = 0; I <= M; ++I) {
+            double a[COUETTE_DSMC__ACC], b1, b2;
+            COUETTE_DSMC_MEMCPY(a, ia + row * I, row);
+            b1 = 2 * a[0] * vcap; b2 = 3 * b1 * vcap;
+            if (a[0] != acc[COUETTE_DSMC__ACC * I])
                 return couette_dsmc__why(msg, len, COUETTE_DSMC_EFORMAT,
-                                         "cell index arrays of species %d are not the particles sorted by cell", sp);
-            COUETTE_DSMC_MEMCPY(acc, ia, (size_t)(M + 1) * row);     /* the image's (stale) moments back */
+                                         "per-step count of species %d, layer %d, is %g, the particles give %g", sp, I, a[0], acc[COUETTE_DSMC__ACC * I]);
+            if (!(couette_dsmc__within(a[1], b1) && couette_dsmc__within(a[2], b1) && couette_dsmc__within(a[3], b1) &&
+                  couette_dsmc__within(a[4], b2) && a[4] >= 0 && a[5] == 0 && a[6] == 0 && a[7] == 0))
+                return couette_dsmc__why(msg, len, COUETTE_DSMC_EFORMAT,
+                                         "per-step moments of species %d, layer %d: not finite, beyond the cap or misplaced", sp, I);
         }
+        COUETTE_DSMC_MEMCPY(acc, ia, (size_t)(M + 1) * row);     /* the image's (stale) moments back */
     }
     for (sp = 1; sp <= 2; ++sp) {
         COUETTE_DSMC_MEMSET(COUETTE_DSMC__PTR(s, s->off_lay[sp], char), 0, (size_t)(M + 1) * sizeof(couette_dsmc__lay));
@@ -1977,11 +2045,15 @@ static int couette_dsmc__check_state(couette_dsmc *s, const void *img, char *msg
     return COUETTE_DSMC_OK;
 }
 
-/* header, then the state in mem (a copy of the block); mem = NULL: the header only */
+/* header, then the state in mem (a copy of the block); mem = NULL: the header only.
+   A checksum mismatch is the reason given over any other (it is the likely one). */
 static int couette_dsmc__validate(const void *buf, size_t size, void *mem, size_t memsize, char *msg, size_t len)
 {
     couette_dsmc hdr;
-    int st = couette_dsmc__check_header(buf, size, &hdr, msg, len);
+    const unsigned char *img = (const unsigned char *)buf;
+    uint64_t h = COUETTE_DSMC__HASH0, want;
+    size_t hw = 0;
+    int st = couette_dsmc__check_header(buf, size, &hdr, !mem, msg, len);
     if (st != COUETTE_DSMC_OK) return st;
     if (!mem) return couette_dsmc__why(msg, len, COUETTE_DSMC_EINVAL, "header valid; no memory given to check the state in");
     if (memsize < hdr.block_size)
@@ -1992,8 +2064,12 @@ static int couette_dsmc__validate(const void *buf, size_t size, void *mem, size_
         if (m < a + size && a < m + (size_t)hdr.block_size)
             return couette_dsmc__why(msg, len, COUETTE_DSMC_EINVAL, "the memory overlaps the image");
     }
-    COUETTE_DSMC_MEMCPY(mem, buf, (size_t)hdr.block_size);
-    st = couette_dsmc__check_state((couette_dsmc *)mem, buf, msg, len);
+    COUETTE_DSMC_MEMCPY(mem, &hdr, sizeof hdr);
+    st = couette_dsmc__check_state((couette_dsmc *)mem, img, &h, &hw, msg, len);
+    h = couette_dsmc__hash_words(h, img + 8 * hw, (size_t)hdr.block_size / 8 - hw);
+    COUETTE_DSMC_MEMCPY(&want, img + hdr.block_size, 8);
+    if (couette_dsmc__hash_end(h, img, (size_t)hdr.block_size) != want)
+        st = couette_dsmc__why(msg, len, COUETTE_DSMC_EFORMAT, "checksum mismatch (corrupted)");
     if (st != COUETTE_DSMC_OK) ((couette_dsmc *)mem)->magic = 0;   /* no usable state */
     return st;
 }
@@ -2001,7 +2077,7 @@ static int couette_dsmc__validate(const void *buf, size_t size, void *mem, size_
 COUETTE_DSMC_DEF int couette_dsmc_checkpoint_config(const void *buf, size_t size, couette_dsmc_config *c)
 {
     couette_dsmc hdr;
-    int st = couette_dsmc__check_header(buf, size, &hdr, 0, 0);
+    int st = couette_dsmc__check_header(buf, size, &hdr, 1, 0, 0);
     if (st != COUETTE_DSMC_OK) return st;
     if (c) *c = hdr.cfg;
     return COUETTE_DSMC_OK;
