@@ -395,7 +395,7 @@ static void test_targets(void)
 }
 
 /* ---- random corruptions ---- */
-typedef struct { char text[96]; long count; } reason;
+typedef struct { char text[160]; long count; } reason;
 static reason g_reasons[128];
 static int g_nreasons;
 static long g_accepted, g_refused, g_advanced_steps, g_bad;
@@ -413,7 +413,7 @@ static long g_accepted, g_refused, g_advanced_steps, g_bad;
 /* a reason with its numbers replaced by '#', for the histogram */
 static void tally_reason(const char *msg)
 {
-    char t[96];
+    char t[160];
     size_t i = 0, o = 0;
     int k;
     while (msg[i] && o + 1 < sizeof t) {
@@ -547,12 +547,13 @@ static void test_fuzz(long cases)
     for (k = 0; k < NBASE; ++k) if ((long)g_base[k].bytes > maxb) maxb = (long)g_base[k].bytes;
     img = malloc((size_t)maxb + 8); mem = malloc((size_t)maxb);
     for (i = 0; i < cases; ++i) fuzz_case(i, img, mem, 0);
-    printf("%ld corrupted images: %ld accepted (advanced %ld steps in all), %ld refused; reasons:\n",
-           cases, g_accepted, g_advanced_steps, g_refused);
+    printf("%ld corrupted images: %ld accepted (advanced %ld steps in all), %ld refused, for %d distinct reasons (numbers as #):\n",
+           cases, g_accepted, g_advanced_steps, g_refused, g_nreasons);
     for (k = 0; k < g_nreasons; ++k)            /* by count */
         for (j = k + 1; j < g_nreasons; ++j)
             if (g_reasons[j].count > g_reasons[k].count) { reason t = g_reasons[k]; g_reasons[k] = g_reasons[j]; g_reasons[j] = t; }
-    for (k = 0; k < g_nreasons; ++k) printf("  %6ld  %s\n", g_reasons[k].count, g_reasons[k].text);
+    for (k = 0; k < g_nreasons && k < 30; ++k) printf("  %6ld  %s\n", g_reasons[k].count, g_reasons[k].text);
+    if (g_nreasons > 30) printf("  (and %d rarer reasons)\n", g_nreasons - 30);
     CHECK(g_bad == 0, "%ld of %ld random cases failed", g_bad, cases);
     CHECK(g_accepted > cases / 50 && g_refused > cases / 2, "the mix of cases: %ld accepted, %ld refused", g_accepted, g_refused);
     free(img); free(mem);
