@@ -358,7 +358,7 @@ static void test_haff(void)
    in bitwise the same state and give the same measurement. */
 static void check_replay(const couette_dsmc_config *c, long stop)
 {
-    couette_dsmc *a, *b, *r;
+    couette_dsmc *a, *b, *r = 0;
     void *ma, *mb, *mr, *buf;
     size_t n = couette_dsmc_memory_size(c), ck;
     couette_dsmc_bulk ba, br;
