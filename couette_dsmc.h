@@ -314,8 +314,8 @@ COUETTE_DSMC_DEF void couette_xoshiro256_fill(void *g, uint64_t *buf, size_t n);
 #define COUETTE_DSMC__NRNG 1024
 #define COUETTE_DSMC__NSAMP 12               /* sampled moments per layer */
 #define COUETTE_DSMC__ACC 8                  /* per-step moments n, v, v^2 per layer (padded) */
-#define COUETTE_DSMC__DEBT 2                 /* a layer's relaxation energy noise and its drag
-                                                map's corrected factor f s (0: none) */
+#define COUETTE_DSMC__DEBT 8                 /* a layer's relaxation noise, momentum [3] and energy,
+                                                and its map's correction, f s (0: none), delta [3] */
 #define COUETTE_DSMC__ALIGN 64
 #define COUETTE_DSMC__FINITE(x) ((x) - (x) == 0.0)
 
@@ -348,7 +348,7 @@ struct couette_dsmc {
     size_t off_lay[3];             /* couette_dsmc__lay[layers] */
     size_t off_ref[3];             /* couette_dsmc__ref[layers] */
     size_t off_acc[3];             /* per-step moments: [layers][ACC] */
-    size_t off_debt[3];            /* kinetic mode: relaxation noise to pay back, [layers + 1][8] */
+    size_t off_debt[3];            /* kinetic mode: relaxation noise to pay back, [layers + 1][DEBT] */
     size_t off_samp;               /* sampled moments: [batch][species 0..1][layers][NSAMP] */
     size_t off_rng;                /* uint64_t[NRNG] */
     /* Boltzmann mode only (0 otherwise) */
@@ -610,26 +610,30 @@ static double couette_dsmc__keep(const couette_dsmc *s, int sp, int I)
 }
 
 /* ---------------------------------------------------------------------------------
-   Relaxation without noise in the layers' energy. A relaxation replaces a particle's
-   velocity by a draw: it conserves the layer's energy (or, for the impurity, exchanges
-   the model's amount with the gas) only on average. The realized minus the expected
-   change of each layer's energy, summed over its relaxations of a step, is a random
-   walk in a conserved quantity (in a periodic elastic box the energy wandered by 20 %
-   in 300 tau-bar at 100 particles a layer); with walls it feeds the slow thermal
-   modes, whose relaxation time grows as L^2: a noise a real gas does not have. Here it
-   is paid back in the next step: each layer keeps the noise of its relaxations
-   (couette_dsmc__relax adds the realized change relative to the drag map, this routine
-   subtracts the expected one, relative to the same map), and the next step's drag map
-   of the layer, v -> u + f (v - u), becomes v -> u + f s (v - u), s chosen so that the
-   layer's energy changes by -E_noise: all its particles share the correction
-   (s - 1 ~ 1/N a relaxation), no velocity is drawn differently, and it costs nothing
-   per particle. What cannot be paid (a layer with too few particles, s^2 outside
-   [1/4, 4]) is carried over. The relaxations then conserve energy to rounding, and
-   the model's averages are unchanged. The momentum noise is left alone: paying it back
-   the same way (a shift of the layer's velocities one step later, after the relaxed
-   particle has flown on) moves momentum over a flight and made the normal stresses
-   anisotropic at equilibrium (P_yy - P_xx = +1 % at 25 particles a layer; the energy
-   correction alone leaves them isotropic and removed the -1.2 % temperature bias there).
+   Relaxation without noise in the layers' momentum and energy. A relaxation replaces
+   a particle's velocity by a draw: it conserves the layer's momentum and energy (or,
+   for the impurity, exchanges the model's amounts with the gas) only on average. The
+   realized minus the expected change of each layer's momentum and energy, summed over
+   its relaxations of a step, is a random walk in conserved quantities (in a periodic
+   elastic box the energy wandered by 20 % in 300 tau-bar at 100 particles a layer);
+   with walls it feeds the slow hydrodynamic modes, whose relaxation times grow as
+   L^2: a noise a real gas does not have (measured at L = 20: the run-to-run scatter of
+   a, n1/n2 and M1 was 4-7 times what it is with this correction, and larger than any
+   error bar a run of 150 tau-bar can give). Here it is paid back in the next step: a
+   relaxed particle carries its realized change relative to the drag map to the layer
+   it flies to (couette_dsmc__move_one), this routine subtracts the expected one
+   relative to the same map, and the next step's drag map of the layer, v -> u + f (v -
+   u), becomes v -> u + f s (v - u) + delta, with delta = -P_noise/(N m) and s chosen so
+   that the layer's energy changes by -E_noise: every particle of the layer shares the
+   correction (delta ~ v_th/N per relaxation, s - 1 ~ 1/N), no velocity is drawn
+   differently, and the map costs nothing per particle. What cannot be paid (a layer
+   with too few particles, or s^2 outside [1/4, 4]) is carried over. Momentum and
+   energy are then conserved to rounding by the relaxations, and the model's averages
+   are unchanged. The recoil comes one flight after the kick: at equilibrium that
+   leaves P_yy above P_xx by 0.5 % at 25 particles a layer and ~0.1 % at 100-200
+   (booking the noise to the layer the particle left instead doubled it at 25); paying
+   only the energy back left the normal stresses isotropic but the momentum's random
+   walk, and with it the slow shear modes, untouched.
    --------------------------------------------------------------------------------- */
 static void couette_dsmc__correct(couette_dsmc *s, int sp, int pay)
 {
@@ -644,22 +648,24 @@ static void couette_dsmc__correct(couette_dsmc *s, int sp, int pay)
         double *q = D + COUETTE_DSMC__DEBT * I, N = a[0], u[3], f = F[I].f, g[3], p, ev[3], ev2, sv2;
         g[0] = F[I].gx; g[1] = F[I].gy; g[2] = F[I].gz;   /* the model's own drag map */
         for (j = 0; j < 3; ++j) u[j] = N > 0 ? a[1 + j] / N : 0.0;
-        if (pay) {                                         /* the scale */
-            double K = 0.5 * m * (a[4] - N * (u[0] * u[0] + u[1] * u[1] + u[2] * u[2])), s2;
-            q[1] = 0.0;
+        if (pay) {                                         /* the shift and the scale */
+            double del[3], s2, ud = 0, dd = 0, K = 0.5 * m * (a[4] - N * (u[0] * u[0] + u[1] * u[1] + u[2] * u[2]));
+            q[4] = q[5] = q[6] = q[7] = 0.0;
             if (N >= 2 && K > 0 && f > 0) {
-                s2 = 1.0 - q[0] / (f * f * K);
+                for (j = 0; j < 3; ++j) { del[j] = -q[j] / (N * m); ud += u[j] * del[j]; dd += del[j] * del[j]; }
+                s2 = 1.0 - (q[3] + 0.5 * N * m * (2.0 * ud + dd)) / (f * f * K);
                 if (s2 < 0.25) s2 = 0.25;
                 if (s2 > 4.0) s2 = 4.0;
-                q[1] = f * COUETTE_DSMC_SQRT(s2);
-                q[0] += (q[1] * q[1] - f * f) * K;         /* what is paid */
+                q[4] = f * COUETTE_DSMC_SQRT(s2);
+                q[3] += (q[4] * q[4] - f * f) * K + 0.5 * N * m * (2.0 * ud + dd);   /* what is paid */
+                for (j = 0; j < 3; ++j) { q[j] = 0.0; q[5 + j] = del[j]; }
             }
         }
-        if (q[1] > 0) {                                    /* the corrected map */
-            F[I].f = q[1];
-            F[I].gx = (1.0 - q[1]) * u[0];
-            F[I].gy = (1.0 - q[1]) * u[1];
-            F[I].gz = (1.0 - q[1]) * u[2];
+        if (q[4] > 0) {                                    /* the corrected map */
+            F[I].f = q[4];
+            F[I].gx = (1.0 - q[4]) * u[0] + q[5];
+            F[I].gy = (1.0 - q[4]) * u[1] + q[6];
+            F[I].gz = (1.0 - q[4]) * u[2] + q[7];
         }
         if (!pay) continue;
         /* the model's expected change by the coming step's relaxations, relative to its
@@ -673,7 +679,8 @@ static void couette_dsmc__correct(couette_dsmc *s, int sp, int pay)
         ev[2] = R[I].uz + R[I].fh * (R[I].rz - R[I].uz);
         ev2 = ev[0] * ev[0] + ev[1] * ev[1] + ev[2] * ev[2] + d * R[I].fh * R[I].fh * R[I].sr * R[I].sr;
         sv2 = f * f * a[4] + 2.0 * f * (g[0] * a[1] + g[1] * a[2] + g[2] * a[3]) + N * (g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
-        q[0] -= p * 0.5 * m * (N * ev2 - sv2);
+        for (j = 0; j < 3; ++j) q[j] -= p * m * (N * ev[j] - (f * a[1 + j] + N * g[j]));
+        q[3] -= p * 0.5 * m * (N * ev2 - sv2);
     }
     F[c->layers] = F[c->layers - 1];
 }
@@ -849,17 +856,17 @@ static int couette_dsmc__layer(const couette_dsmc *s, double y)
    velocity is dragged over the rest of it, dt/2 on average, not over the whole step as
    the other particles are (that would be first order in dt: the relaxed particles too
    cold by zeta dt/2, relative). */
-static COUETTE_DSMC__COLD void couette_dsmc__relax(couette_dsmc *s, int sp, int I, double *x, double *v, double *w)
+static COUETTE_DSMC__COLD void couette_dsmc__relax(couette_dsmc *s, int sp, int I, double *x, double *v, double *w, double *q)
 {
     const couette_dsmc__ref *R = COUETTE_DSMC__PTR(s, s->off_ref[sp], couette_dsmc__ref) + I;
     const couette_dsmc__lay *F = COUETTE_DSMC__PTR(s, s->off_lay[sp], couette_dsmc__lay) + I;
-    double *q = COUETTE_DSMC__PTR(s, s->off_debt[sp], double) + COUETTE_DSMC__DEBT * (I < s->cfg.layers ? I : s->cfg.layers - 1);
     double m = s->m[sp], ox = F->f * *x + F->gx, oy = F->f * *v + F->gy, oz = F->f * *w + F->gz;
     *x = R->ux + R->fh * (R->rx + R->sr * couette_dsmc__normal(s) - R->ux);
     *v = R->uy + R->fh * (R->ry + R->sr * couette_dsmc__normal(s) - R->uy);
     if (s->cfg.d == 3) *w = R->uz + R->fh * (R->rz + R->sr * couette_dsmc__normal(s) - R->uz);
     /* the change against the drag map the particle would otherwise have had */
-    q[0] += 0.5 * m * ((*x * *x + *v * *v + *w * *w) - (ox * ox + oy * oy + oz * oz));
+    q[0] = m * (*x - ox); q[1] = m * (*v - oy); q[2] = m * (*w - oz);
+    q[3] = 0.5 * m * ((*x * *x + *v * *v + *w * *w) - (ox * ox + oy * oy + oz * oz));
 }
 
 static COUETTE_DSMC__COLD double couette_dsmc__wall_cold(couette_dsmc *s, int sp, double y0, double *x, double *v, double *w,
@@ -921,14 +928,16 @@ typedef struct {                     /* what the particle loop carries */
 /* particle k: relaxation, drag, flight, walls (the reference, scalar path) */
 static COUETTE_DSMC__HOT_INLINE void couette_dsmc__move_one(couette_dsmc__pass_ctx *P, long k, const int sampling)
 {
-    double y = P->Y[k], x = P->VX[k], v = P->VY[k], w = P->VZ[k], yn;
+    double y = P->Y[k], x = P->VX[k], v = P->VY[k], w = P->VZ[k], yn, dq[4];
+    int relaxed = 0;
     const double h = P->h;
     const couette_dsmc__lay *L = P->F + (int)((y + h) * P->inv_dy);   /* y in [-h, h] */
     P->hz += L->lam;
     if (P->hz >= P->E) {                                     /* relaxation to f_i2 */
         double t[3];                                         /* (x, v, w never have */
         t[0] = x; t[1] = v; t[2] = w;                        /* their address taken) */
-        couette_dsmc__relax(P->s, P->sp, (int)(L - P->F), t, t + 1, t + 2);   /* and its drag */
+        couette_dsmc__relax(P->s, P->sp, (int)(L - P->F), t, t + 1, t + 2, dq);   /* and its drag */
+        relaxed = 1;
         x = t[0]; v = t[1]; w = t[2];
         P->hz = 0.0;
         P->E = -COUETTE_DSMC_LOG(couette_dsmc__uniform(P->s));
@@ -951,6 +960,11 @@ static COUETTE_DSMC__HOT_INLINE void couette_dsmc__move_one(couette_dsmc__pass_c
         }
     }
     P->Y[k] = yn; P->VX[k] = x; P->VY[k] = v; P->VZ[k] = w;
+    if (relaxed) {     /* the relaxation's noise goes with the particle, to where it flew */
+        int J = (int)((yn + h) * P->inv_dy);
+        double *q = COUETTE_DSMC__PTR(P->s, P->s->off_debt[P->sp], double) + COUETTE_DSMC__DEBT * (J < P->s->cfg.layers ? J : P->s->cfg.layers - 1);
+        q[0] += dq[0]; q[1] += dq[1]; q[2] += dq[2]; q[3] += dq[3];
+    }
 }
 
 #if COUETTE_DSMC__SSE2
@@ -2411,7 +2425,11 @@ static int couette_dsmc__check_state(couette_dsmc *s, const unsigned char *img, 
             if (boltz || I == M || (sp == 1 && c->N1 == 0)) {
                 for (k = 0; k < COUETTE_DSMC__DEBT; ++k) bad |= q[k] != 0;
             } else {
-                bad = !(couette_dsmc__within(q[0], nm * vcap) && couette_dsmc__within(q[1], 2.0) && q[1] >= 0);
+                bad = !(couette_dsmc__within(q[0], nm) && couette_dsmc__within(q[1], nm) && couette_dsmc__within(q[2], nm) &&
+                        couette_dsmc__within(q[3], nm * vcap) && couette_dsmc__within(q[4], 2.0) && q[4] >= 0 &&
+                        couette_dsmc__within(q[5], 4 * vcap) && couette_dsmc__within(q[6], 4 * vcap) &&
+                        couette_dsmc__within(q[7], 4 * vcap)) ||
+                      (c->d == 2 && (q[2] != 0 || q[7] != 0));        /* no z motion in d = 2 */
             }
             if (bad)
                 return couette_dsmc__why(msg, len, COUETTE_DSMC_EFORMAT,
@@ -2428,11 +2446,11 @@ static int couette_dsmc__check_state(couette_dsmc *s, const unsigned char *img, 
             const couette_dsmc__lay *F = COUETTE_DSMC__CPTR(s, s->off_lay[sp], couette_dsmc__lay);
             const double *q = COUETTE_DSMC__CPTR(s, s->off_debt[sp], double);
             for (I = 0; I < M; ++I)
-                if (q[COUETTE_DSMC__DEBT * I + 1] != 0 && !(q[COUETTE_DSMC__DEBT * I + 1] >= 0.5 * F[I].f * (1 - 1e-12) &&
-                                                           q[COUETTE_DSMC__DEBT * I + 1] <= 2.0 * F[I].f * (1 + 1e-12)))
+                if (q[COUETTE_DSMC__DEBT * I + 4] != 0 && !(q[COUETTE_DSMC__DEBT * I + 4] >= 0.5 * F[I].f * (1 - 1e-12) &&
+                                                           q[COUETTE_DSMC__DEBT * I + 4] <= 2.0 * F[I].f * (1 + 1e-12)))
                     return couette_dsmc__why(msg, len, COUETTE_DSMC_EFORMAT,
                                              "drag correction of species %d, layer %d: %g, not within [1/2, 2] of the drag factor %g",
-                                             sp, I, q[COUETTE_DSMC__DEBT * I + 1], F[I].f);
+                                             sp, I, q[COUETTE_DSMC__DEBT * I + 4], F[I].f);
             couette_dsmc__correct(s, sp, 0);
         }
     for (sp = 1; sp <= 2; ++sp)
