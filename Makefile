@@ -115,7 +115,7 @@ accuracy: $(B)/accuracy
 demo: $(B)/couette-sim
 	@echo "DSMC of the paper's Fig. 3 system (alpha = 0.9, mu = 2, omega = 1, L = 3.25, U = 10):"
 	@$(B)/couette-sim --alpha22 0.9 --mu 2 --omega 1 --L 3.25 --U 10 --N2 50000 --N1 50000 \
-	    --t-transient 20 --t-average 100 --batches 10 --profiles $(B)/demo_profiles.tsv
+	    --t-transient 20 --t-average 100 --batches 64 --profiles $(B)/demo_profiles.tsv
 	@echo "(profiles in $(B)/demo_profiles.tsv)"
 
 # ---- regeneration (needs python3 with mpmath; not needed to build or test) ----

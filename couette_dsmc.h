@@ -138,7 +138,8 @@ typedef struct {
 
 /* The paper's Fig. 3 system: d = 3, alpha = 0.9, mu = 2, omega = 1, L = 3.25, U = 10,
    layers of 0.02, dt = 3e-3, 1e5 particles of each species, t_transient = 50,
-   t_average = 200, 10 batches, a sample every 10 steps, seed 1. */
+   t_average = 200, 64 batches (the most: the single-run errors need blocks of them),
+   a sample every 10 steps, seed 1. */
 COUETTE_DSMC_DEF void couette_dsmc_config_default(couette_dsmc_config *c);
 /* COUETTE_DSMC_OK, or COUETTE_DSMC_EINVAL with the reason written to msg (if given). */
 COUETTE_DSMC_DEF int couette_dsmc_config_check(const couette_dsmc_config *c, char *msg, size_t msglen);
@@ -183,14 +184,18 @@ COUETTE_DSMC_DEF int couette_dsmc_profile(const couette_dsmc *sim, int species, 
 /* Instantaneous n, u, T per layer (the fields of the current step; P, q = 0). */
 COUETTE_DSMC_DEF int couette_dsmc_instant(const couette_dsmc *sim, int species, couette_dsmc_cell *out);
 
-/* Bulk measurement. value: from all samples; err: its standard error (a jackknife:
-   over the replicas when there are several, else over blocks of batches, see the
-   implementation); ok = 0: undefined; err_ok = 0: the error bar is not trustworthy
-   (a single run whose batches are correlated even in the largest blocks: the error
-   given is a lower bound; run longer or use replicas). */
+/* Bulk measurement. value: from all samples; err: its standard error, a jackknife over
+   the replicas when there are several (R >= 3 for err_ok), else over blocks of batches
+   (the largest over block sizes; see couette_dsmc__errors_run); ok = 0: undefined;
+   err_ok = 0: the error bar is not to be trusted: a single run with fewer than 16
+   finished batches or whose batches are correlated on the scale of the run (the error
+   given is then a lower bound: run longer or use replicas), or a quantity without an
+   error estimate (the spreads: err = 0). */
 typedef struct { double value, err; int ok, err_ok; } couette_dsmc_estimate;
 typedef struct {
-    couette_dsmc_estimate a, gamma, chi, n1_n2, u1_minus_u2;
+    couette_dsmc_estimate a, gamma, chi, n1_n2;
+    couette_dsmc_estimate u1_minus_u2;              /* the impurity's slip: least-squares slope of
+                                                       u1x - u2x on u2x in the bulk, 0 when u1 = u2 */
     couette_dsmc_estimate eta1, N1, M1, lambda1, phi1;
     couette_dsmc_estimate eta, lambda, phi;         /* the gas's own */
     couette_dsmc_estimate a_spread, gamma_spread;   /* half range of a(s), gamma(s) in the bulk */
@@ -461,7 +466,7 @@ COUETTE_DSMC_DEF void couette_dsmc_config_default(couette_dsmc_config *c)
     c->dt = 3e-3;
     c->t_transient = 50.0;
     c->t_average = 200.0;
-    c->batches = 10;
+    c->batches = 64;
     c->sample_every = 10;
     c->seed = 1;
 }
@@ -1634,7 +1639,8 @@ static int couette_dsmc__bulk_layer(const couette_dsmc__src *s, int I, int with1
         couette_dsmc__central(&r1, c->mu, r2.u, P, q, &o->T1, d);   /* T1, P1, q1 about u = u2 */
         couette_dsmc__central(&r1, c->mu, r1.u, Po, qo, &o->T1own, d);
         o->n1 = r1.n;
-        o->du = COUETTE_DSMC_SQRT(dx * dx + dyv * dyv + dz * dz);
+        o->du = dx;                                  /* u1x - u2x, signed */
+        (void)dyv; (void)dz;
         o->nu1 = c1 * r2.n * COUETTE_DSMC_SQRT(o->T1own / c->mu + o->T2);     /* (5.1), as the stepper */
         o->P1[0] = P[0][0]; o->P1[1] = P[1][1]; o->P1[2] = P[2][2]; o->P1[3] = P[0][1];
         o->q1x = q[0]; o->q1y = q[1];
@@ -1719,7 +1725,7 @@ static int couette_dsmc__bulk_values(const couette_dsmc__src *s, double frac, do
                     if (p1 < p1min) p1min = p1;
                     if (p1 > p1max) p1max = p1;
                     sum[8] += L.n1 / L.n2;                   /* (n1/n1-bar)/(n2/n2-bar) */
-                    sum[9] += L.du;
+                    sum[9] += L.du * L.ux; sum[17] += L.ux * L.ux;   /* slip: (u1x - u2x) on u2x */
                     /* (III.26): P1xy = -eta1 (n1 T2/nu1) du2/dy = -eta1 n1 T2 (nu2/nu1) a */
                     sum[10] += -L.P1[3] * L.nu1 / (n1T2 * L.nu2);
                     sum[11] += (L.P1[0] - L.P1[1]) / p1;     /* N1 (III.27) */
@@ -1773,7 +1779,7 @@ static int couette_dsmc__bulk_values(const couette_dsmc__src *s, double frac, do
             v[COUETTE_DSMC__CHI] = sum[7] / nb; ok[COUETTE_DSMC__CHI] = 1;
             v[COUETTE_DSMC__N1N2] = sum[8] / nb; ok[COUETTE_DSMC__N1N2] = 1;
             v[COUETTE_DSMC__P1SPREAD] = 0.5 * (p1max - p1min) / (sum[16] / nb); ok[COUETTE_DSMC__P1SPREAD] = 1;
-            v[COUETTE_DSMC__DU] = sum[9] / nb; ok[COUETTE_DSMC__DU] = 1;
+            if (sum[17] > 0) { v[COUETTE_DSMC__DU] = sum[9] / sum[17]; ok[COUETTE_DSMC__DU] = 1; }
             if (a != 0) { v[COUETTE_DSMC__ETA1] = sum[10] / nb / a; ok[COUETTE_DSMC__ETA1] = 1; }
             v[COUETTE_DSMC__N1] = sum[11] / nb; ok[COUETTE_DSMC__N1] = 1;
             v[COUETTE_DSMC__M1] = d == 3 ? sum[12] / nb : 0.0; ok[COUETTE_DSMC__M1] = 1;
@@ -1852,14 +1858,26 @@ static int couette_dsmc__levels(const couette_dsmc__src *src, double frac, doubl
     return k;
 }
 
-/* Single-run errors from the levels err_k of couette_dsmc__levels (policy below). */
+/* Single-run errors: the largest of the levels' jackknife errors (blocks of 1, 2, 4, ...
+   batches, at least 4 blocks): correlated batches make the error grow with the block
+   size, and the blocking analysis (Flyvbjerg & Petersen, J. Chem. Phys. 91, 461 (1989))
+   takes its plateau; with few levels, each a noisy estimate, the largest is the
+   conservative choice (measured over 12 seeds at L = 8 and 20: seed scatter over it
+   0.7-1.2 for most quantities, see examples/seeds.sh). err_ok = 0 when the plateau is
+   not reached: fewer than 16 finished batches (two levels at most), or the largest
+   level above 1.5 times the single batches' (correlations on the scale of the run:
+   the error given is then a lower bound). */
 static void couette_dsmc__errors_run(const couette_dsmc__src *src, double frac, double *err, int *err_ok)
 {
     double lev[COUETTE_DSMC__LEVELS][COUETTE_DSMC__NQ];
-    int nok[COUETTE_DSMC__LEVELS][COUETTE_DSMC__NQ], K = couette_dsmc__levels(src, frac, lev, nok), k;
+    int nok[COUETTE_DSMC__LEVELS][COUETTE_DSMC__NQ], K = couette_dsmc__levels(src, frac, lev, nok), k, l;
+    int nb = couette_dsmc__finished(src, 0);
     for (k = 0; k < COUETTE_DSMC__NQ; ++k) {
-        err[k] = K > 0 ? lev[0][k] : 0.0;
-        err_ok[k] = 0;
+        double e = 0.0;
+        for (l = 0; l < K; ++l)
+            if (lev[l][k] > e) e = lev[l][k];
+        err[k] = e;
+        err_ok[k] = nb >= 16 && K > 0 && e > 0 && e <= 1.5 * lev[0][k];
     }
 }
 
@@ -1874,7 +1892,7 @@ static int couette_dsmc__measure_src(const couette_dsmc__src *src, double frac, 
     if (src->R >= 2) {
         int nerr[COUETTE_DSMC__NQ];
         couette_dsmc__jackknife(*src, frac, src->R, 0, err, nerr);
-        for (k = 0; k < COUETTE_DSMC__NQ; ++k) eok[k] = nerr[k] == src->R;
+        for (k = 0; k < COUETTE_DSMC__NQ; ++k) eok[k] = nerr[k] == src->R && src->R >= 3;
     } else {
         couette_dsmc__errors_run(src, frac, err, eok);
     }
@@ -1886,10 +1904,14 @@ static int couette_dsmc__measure_src(const couette_dsmc__src *src, double frac, 
     e[COUETTE_DSMC__ASPREAD] = &out->a_spread; e[COUETTE_DSMC__GSPREAD] = &out->gamma_spread;
     e[COUETTE_DSMC__PSPREAD] = &out->p2_spread; e[COUETTE_DSMC__P1SPREAD] = &out->p1_spread;
     for (k = 0; k < COUETTE_DSMC__NQ; ++k) {
+        /* the spreads are half-ranges over the bulk's layers: extremes, whose error no
+           jackknife gives (it is inconsistent for a maximum); err 0, err_ok 0 */
+        int spread = k == COUETTE_DSMC__ASPREAD || k == COUETTE_DSMC__GSPREAD || k == COUETTE_DSMC__PSPREAD ||
+                     k == COUETTE_DSMC__P1SPREAD;
         e[k]->value = ok[k] ? v[k] : 0.0;
         e[k]->ok = ok[k];
-        e[k]->err = ok[k] ? err[k] : 0.0;
-        e[k]->err_ok = ok[k] && eok[k];
+        e[k]->err = ok[k] && !spread ? err[k] : 0.0;
+        e[k]->err_ok = ok[k] && !spread && eok[k];
     }
     out->y_lo = -0.5 * frac * src->c->L;
     out->y_hi = 0.5 * frac * src->c->L;

@@ -63,7 +63,7 @@ if want profiles; then
     # ---- profile runs: Fig. 3 (kinetic model) and Fig. 11 (Boltzmann), plus the
     # kinetic model at the Fig. 11 system for the README's comparison ----
     if [ "$QUICK" = 1 ]; then RUNSZ="--N2 20000 --N1 20000 --t-transient 5 --t-average 15 --batches 4"
-    else RUNSZ="--N2 200000 --N1 200000 --t-transient 60 --t-average 240 --batches 10"; fi
+    else RUNSZ="--N2 200000 --N1 200000 --t-transient 60 --t-average 240 --batches 64"; fi
     profile_run() {    # tag, then couette-sim flags
         tag=$1; shift
         [ -s "$OUT/${tag}_summary.tsv" ] && return 0
