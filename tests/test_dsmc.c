@@ -799,6 +799,80 @@ static void test_replicas(void)
     free(blk); free(sum); free(two);
 }
 
+/* The error bars hold: 24 (quick: 12) independent runs of a small system whose
+   batches are correlated (batches of 0.5 tau-bar; the relaxation time is 1). For each
+   quantity the spread of the values over the runs over the rms of the runs' own errors
+   must be ~1, within [0.6, 1.6]: the statistic's own relative spread is ~15 % (20 %),
+   so honest errors pass by a margin of 3-4 of those, and the naive batch-means error
+   (the single-batch level of the blocking analysis), 2 times too small for chi here,
+   fails (checked). The same for 6 (3) pooled sets of 4 replicas, whose errors come
+   from the replicas. */
+static const couette_dsmc_estimate *pick(const couette_dsmc_bulk *b, int q)
+{
+    return q == 0 ? &b->chi : q == 1 ? &b->eta : q == 2 ? &b->N1 : &b->a;
+}
+
+/* the standard deviation of n values over the rms of their errors (1 for honest
+   errors: E[err^2] is the variance; a mean of z^2 would be inflated by noisy errors) */
+static double spread_over_err(const double *x, const double *err, int n)
+{
+    double m = 0, v = 0, e2 = 0;
+    int i;
+    for (i = 0; i < n; ++i) m += x[i] / n;
+    for (i = 0; i < n; ++i) { v += (x[i] - m) * (x[i] - m) / (n - 1); e2 += err[i] * err[i] / n; }
+    return sqrt(v / e2);
+}
+
+static void test_error_bars(void)
+{
+    enum { RMAX = 24 };
+    const int R = g_quick ? 12 : 24, P = R / 4;
+    static const char *const name[4] = {"chi", "eta", "N1", "a"};
+    static const int slot[4] = {COUETTE_DSMC__CHI, COUETTE_DSMC__ETA, COUETTE_DSMC__N1, COUETTE_DSMC__A};
+    couette_dsmc_config c;
+    couette_dsmc_bulk b, p;
+    double x[4][RMAX], e[4][RMAX], e0[4][RMAX], xp[4][RMAX / 4], ep[4][RMAX / 4], *blocks;
+    size_t n;
+    int r, q;
+    g_group = "error bars";
+    couette_dsmc_config_default(&c);
+    c.L = 2; c.U = 5; c.N2 = c.N1 = 2000; c.layers = 20; c.dt = 0.01;
+    c.t_transient = 5; c.t_average = 32; c.batches = 64; c.sample_every = 1;
+    n = couette_dsmc_samples_size(&c);
+    blocks = malloc(sizeof(double) * n * R);
+    if (!blocks) { CHECK(0, "memory"); return; }
+    for (r = 0; r < R; ++r) {
+        couette_dsmc_config cr = c;
+        couette_dsmc *s;
+        void *mem;
+        couette_dsmc__src src;
+        double lev[COUETTE_DSMC__LEVELS][COUETTE_DSMC__NQ];
+        int nok[COUETTE_DSMC__LEVELS][COUETTE_DSMC__NQ];
+        cr.seed = couette_dsmc_replica_seed(1000, r);
+        s = make(&cr, &mem);
+        if (!s) { CHECK(0, "init"); free(blocks); return; }
+        run_all(s);
+        couette_dsmc_measure(s, 0.5, &b);
+        couette_dsmc_samples_get(s, blocks + n * r, n);
+        couette_dsmc__src_init(&src, &s->cfg, s, 0, 1);   /* the naive error: single batches */
+        couette_dsmc__levels(&src, 0.5, lev, nok);
+        for (q = 0; q < 4; ++q) { x[q][r] = pick(&b, q)->value; e[q][r] = pick(&b, q)->err; e0[q][r] = lev[0][slot[q]]; }
+        free(mem);
+    }
+    for (r = 0; r < P; ++r) {
+        couette_dsmc_measure_replicas(&c, blocks + n * (R / P) * r, R / P, 0.5, &p);
+        for (q = 0; q < 4; ++q) { xp[q][r] = pick(&p, q)->value; ep[q][r] = pick(&p, q)->err; }
+    }
+    for (q = 0; q < 4; ++q) {
+        double z = spread_over_err(x[q], e[q], R), z0 = spread_over_err(x[q], e0[q], R), zp = spread_over_err(xp[q], ep[q], P);
+        CHECK(z > 0.6 && z < 1.6, "%s: spread over %d runs / their errors = %.2f (1)", name[q], R, z);
+        if (q == 0) CHECK(z0 > 1.6, "the check would pass the naive error of chi too: %.2f", z0);
+        CHECK(zp > 0.4 && zp < 2.2, "%s: spread of %d pooled sets of %d / their errors = %.2f (1)", name[q], P, R / P, zp);
+        printf("   %-4s spread / error: %.2f (naive single-batch errors: %.2f), pooled sets %.2f\n", name[q], z, z0, zp);
+    }
+    free(blocks);
+}
+
 int main(int argc, char **argv)
 {
     g_quick = argc > 1 && !strcmp(argv[1], "quick");
@@ -812,6 +886,7 @@ int main(int argc, char **argv)
     test_determinism_and_checkpoints();
     test_user_rng();
     test_replicas();
+    test_error_bars();
     test_theory();
     test_boltzmann_rule();
     test_boltzmann_collisions();
