@@ -1,0 +1,185 @@
+#!/bin/sh
+# Throughput of SPARTA (Sandia's DSMC code, serial build from its source) on planar
+# Couette flow of elastic hard spheres, next to couette_dsmc.h's Boltzmann mode on the
+# same problem, both serial and pinned to one core, with the collision rates of the two
+# compared window by window. Installs nothing and fetches nothing: SPARTA is built from
+# a source tree you give it (git clone https://github.com/sparta/sparta; its
+# src/MAKE/Makefile.serial: g++ -O3 -std=c++11 with its MPI stubs, no MPI needed).
+#
+#   SPARTA_SRC=/path/to/sparta/src sh tests/sparta/compare.sh      (builds spa_serial)
+#   SPARTA=/path/to/spa_serial sh tests/sparta/compare.sh          (N = 4e5, 2000 steps)
+#   SPARTA=... N=4000000 STEPS=1000 RUNS=2 sh tests/sparta/compare.sh
+#
+# Environment (defaults in brackets):
+#   SPARTA      the SPARTA binary; if unset it is built from SPARTA_SRC
+#   SPARTA_SRC  SPARTA's src/ folder (or the repository above it): `make serial` is run
+#               there (JOBS parallel jobs [1]) unless spa_serial is already built
+#   N           simulated particles [400000]
+#   STEPS       time steps from rest, timed [2000]
+#   W           steps per window of the collision-rate comparison [200]
+#   RUNS        runs of each code, seeds 1..RUNS, alternating the two codes [2]
+#   CPU         core to pin to (taskset) [1]
+#   CLI         1: also time build/couette-sim (difference of a STEPS-step and a
+#               10-step run); 0: only the library [1]
+#   TOL         largest relative difference of the collision rates, in % [2]
+#   SIM         the couette-sim binary [build/couette-sim]; CC [cc], CFLAGS [-O2]
+#   KEEP        1: keep the work folder with the logs (printed) [0]
+#
+# The system (couette's units: lengths in l-bar, times in tau-bar = l-bar/v0, velocities
+# in v0 = sqrt(2 k T_w/m)): elastic hard spheres, one gas, walls at y = +-L/2 with
+# L = 30.09 l-bar = 20 hard-sphere mean free paths, diffuse with full accommodation at
+# T_w, moving at +-U/2 along x, U = 0.593 v0; 200 cells across y (couette's layers, the
+# collision cells), periodic in x and z; dt = 0.045 tau-bar; N particles from rest at
+# T_w (uniform positions, Maxwellian velocities). SPARTA's input is in.couette (here):
+# m = 66.3e-27 kg, d = 4.17e-10 m (VSS omega = 0.5, alpha = 1: hard spheres),
+# T_w = 273 K, l-bar = 1 cm, n from couette's l-bar for elastic spheres,
+# n d^2 l-bar = 3/(8 sqrt(2 pi)) (hard-sphere mean free path 1/(sqrt(2) pi n d^2) =
+# 1.50 l-bar, equilibrium collision rate 0.75 per particle and tau-bar, i.e. 0.0169
+# collisions (pairs) per particle and step at dt = 0.045); a 1 x 200 x 1 grid, box
+# extent L in x and z; NTC with the per-cell running maximum of sigma g (SPARTA's
+# defaults), as couette does.
+#
+# Throughput = N x STEPS / wall seconds of the stepping alone. SPARTA: its "Loop time"
+# of the run (set-up, grid and particle creation excluded; includes its stats every W
+# steps). couette: tests/sparta/rate.c (built here against the repository's header),
+# the wall time of its couette_dsmc_advance calls; couette-sim (CLI=1): wall time of a
+# run of STEPS + 20 steps minus that of 10 + 20 (same start-up, same 20 averaging
+# steps), over STEPS - 10 steps. Collisions per particle-step: collisions (pairs) over
+# N and the steps; SPARTA's from its cumulative Ncollave. The gas heats slowly (mean
+# kinetic energy over (3/2) k T_w 1.00 -> 1.03 in 2000 steps), the rate with it
+# (0.0169 -> 0.0170). The machine's load (uptime) is printed first: other jobs on the
+# same core slow either code.
+set -eu
+
+N=${N:-400000}
+STEPS=${STEPS:-2000}
+W=${W:-200}
+RUNS=${RUNS:-2}
+CPU=${CPU:-1}
+CLI=${CLI:-1}
+TOL=${TOL:-2}
+KEEP=${KEEP:-0}
+JOBS=${JOBS:-1}
+CC=${CC:-cc}
+CFLAGS=${CFLAGS:--O2}
+
+here=$(cd "$(dirname "$0")" && pwd)
+root=$(cd "$here/../.." && pwd)
+sim=${SIM:-$root/build/couette-sim}
+
+for p in taskset awk "$CC"; do
+    command -v "$p" >/dev/null 2>&1 || { echo "compare.sh: $p not found" >&2; exit 2; }
+done
+if [ "$CLI" = 1 ] && [ ! -x "$sim" ]; then echo "compare.sh: $sim missing (make all, or CLI=0)" >&2; exit 2; fi
+
+# ---- SPARTA ------------------------------------------------------------------------
+if [ -z "${SPARTA:-}" ]; then
+    if [ -z "${SPARTA_SRC:-}" ]; then
+        cat >&2 <<EOF
+compare.sh: no SPARTA. Get its source and point SPARTA_SRC at it:
+    git clone https://github.com/sparta/sparta
+    SPARTA_SRC=\$PWD/sparta/src sh tests/sparta/compare.sh
+or give a built binary: SPARTA=/path/to/spa_serial.
+EOF
+        exit 2
+    fi
+    src=$SPARTA_SRC
+    [ -f "$src/src/Makefile" ] && src=$src/src
+    [ -f "$src/Makefile" ] && [ -f "$src/MAKE/Makefile.serial" ] ||
+        { echo "compare.sh: $SPARTA_SRC is not SPARTA's src/ folder" >&2; exit 2; }
+    if [ ! -x "$src/spa_serial" ]; then
+        echo "building SPARTA: make -j$JOBS serial in $src (src/MAKE/Makefile.serial: $(sed -n 's/^CCFLAGS *= *//p' "$src/MAKE/Makefile.serial"))"
+        ( cd "$src" && make -j"$JOBS" serial > make-serial.log 2>&1 ) ||
+            { echo "compare.sh: make serial failed, see $src/make-serial.log" >&2; exit 1; }
+    fi
+    SPARTA=$src/spa_serial
+fi
+[ -x "$SPARTA" ] || { echo "compare.sh: $SPARTA is not executable" >&2; exit 2; }
+
+work=$(mktemp -d "${TMPDIR:-/tmp}/sparta-couette.XXXXXX")
+cp "$here/in.couette" "$here/ar.species" "$here/ar.vss" "$work/"
+$CC $CFLAGS -std=c99 -I"$root" -o "$work/rate" "$here/rate.c" -lm ||
+    { echo "compare.sh: cannot build tests/sparta/rate.c" >&2; exit 1; }
+
+echo "problem: N = $N, $STEPS steps from rest, L = 30.09 l-bar (20 mean free paths), 200 cells, U = 0.593 v0, dt = 0.045 tau-bar, elastic hard spheres"
+echo "sparta:  $SPARTA (version $(cd "$work" && "$SPARTA" -h 2>/dev/null | sed -n '1s/^SPARTA (\(.*\))$/\1/p'))"
+echo "machine: $(uname -m), $(nproc 2>/dev/null || echo '?') cores, pinned to core $CPU; load: $(uptime | sed 's/.*load average/load average/')"
+echo "work:    $work"
+
+now() { date +%s.%N; }
+run_sparta() {   # seed
+    ( cd "$work" && taskset -c "$CPU" "$SPARTA" -in in.couette -var N "$N" -var steps "$STEPS" \
+        -var seed "$1" -var W "$W" -log "log.sparta.$1" -screen none ) ||
+        { echo "compare.sh: SPARTA failed, see $work/log.sparta.$1" >&2; exit 1; }
+    # windows of collisions per particle-step and kinetic energy, then the throughput
+    awk -v W="$W" '
+        /^Step CPU Np/ { on = 1; next }
+        /^Loop time of/ { on = 0; printf "rate %d %d %.4f %.6g\n", $NF == "particles" ? $(NF - 1) : 0, $(NF - 4), $4, $(NF - 1) * $(NF - 4) / $4; next }
+        on && NF == 7 && $1 ~ /^[0-9]+$/ {
+            c = $5 * $1
+            if ($1 > 0) printf "window %d %d %.6f %.4f\n", s0 + 1, $1, (c - c0) / $3 / ($1 - s0), $7
+            else printf "# KE at step 0 %.4f\n", $7
+            s0 = $1; c0 = c; tot = c; np = $3; last = $1
+        }
+        END { printf "total %d %.6f\n", last, tot / np / last }' "$work/log.sparta.$1" > "$work/sparta.$1"
+}
+run_rate() {   # seed
+    taskset -c "$CPU" "$work/rate" "$N" "$STEPS" "$W" "$1" > "$work/couette.$1" ||
+        { echo "compare.sh: rate failed" >&2; exit 1; }
+}
+run_cli() {    # steps of the transient -> wall seconds
+    t0=$(now)
+    taskset -c "$CPU" "$sim" --quiet --model boltzmann --alpha22 1 --alpha12 1 --N1 0 --L 30.09 \
+        --U 0.593 --layers 200 --dt 0.045 --N2 "$N" --t-transient "$(awk -v s="$1" 'BEGIN { printf "%.6f", s * 0.045 }')" \
+        --t-average 0.9 --batches 2 --sample-every 10 > /dev/null 2>&1 ||
+        { echo "compare.sh: couette-sim failed" >&2; exit 1; }
+    t1=$(now)
+    awk -v a="$t0" -v b="$t1" 'BEGIN { printf "%.6f", b - a }'
+}
+field() { awk -v k="$1" -v i="$2" '$1 == k { print $i }' "$3"; }
+
+i=1
+while [ "$i" -le "$RUNS" ]; do
+    if [ $((i % 2)) = 1 ]; then run_sparta "$i"; run_rate "$i"; else run_rate "$i"; run_sparta "$i"; fi
+    sp=$(field rate 5 "$work/sparta.$i"); cr=$(field rate 5 "$work/couette.$i")
+    line="run $i (seed $i): SPARTA $(field rate 4 "$work/sparta.$i") s, $sp /s; couette_dsmc.h $(field rate 4 "$work/couette.$i") s, $cr /s"
+    if [ "$CLI" = 1 ]; then
+        tl=$(run_cli "$STEPS"); ts=$(run_cli 10)
+        cli=$(awk -v N="$N" -v s="$STEPS" -v tl="$tl" -v ts="$ts" 'BEGIN { printf "%.4g", N * (s - 10) / (tl - ts) }')
+        line="$line; couette-sim $tl - $ts s, $cli /s"
+        echo "$cli" >> "$work/cli.rates"
+    fi
+    echo "$line"
+    echo "$i $sp $cr $(field total 3 "$work/sparta.$i") $(field total 3 "$work/couette.$i")" >> "$work/runs"
+    i=$((i + 1))
+done
+
+echo
+echo "collisions per particle-step by window, seed 1 (mean kinetic energy / (3/2) k T_w after it):"
+echo "  steps        SPARTA            couette           diff"
+awk '
+    FNR == 1 { ++f }
+    $1 == "window" { r[f, $2] = $4; e[f, $2] = $5; b[$2] = $3; if (f == 1) o[++n] = $2 }
+    END { for (k = 1; k <= n; ++k) { a = o[k]
+        printf "  %5d-%-5d  %.5f (%.4f)  %.5f (%.4f)  %+.2f %%\n", a, b[a], r[1, a], e[1, a], r[2, a], e[2, a], 100 * (r[2, a] / r[1, a] - 1) } }' \
+    "$work/sparta.1" "$work/couette.1"
+
+echo
+awk -v N="$N" -v steps="$STEPS" -v tol="$TOL" -v clif="$work/cli.rates" '
+    function lo(x, y) { return y == "" || x < y ? x : y }
+    function hi(x, y) { return y == "" || x > y ? x : y }
+    function rng(a, b) { return a == b ? sprintf("%.3g", a) : sprintf("%.3g-%.3g", a, b) }
+    { n++; s1 = lo($2, s1); s2 = hi($2, s2); c1 = lo($3, c1); c2 = hi($3, c2)
+      q = $3 / $2; q1 = lo(q, q1); q2 = hi(q, q2); cs += $4; cc += $5 }
+    END {
+        while ((getline x < clif) > 0) { l1 = lo(x, l1); l2 = hi(x, l2) }
+        cs /= n; cc /= n; d = 100 * (cc / cs - 1)
+        printf "| particles | steps | SPARTA particle-steps/s | couette particle-steps/s | ratio | collisions/particle-step SPARTA | couette | diff |\n"
+        printf "|---|---|---|---|---|---|---|---|\n"
+        printf "| %.3g | %d | %s | %s | %s | %.5f | %.5f | %+.2f %% |\n", N, steps, rng(s1, s2), rng(c1, c2), rng(q1, q2), cs, cc, d
+        if (l1 != "") printf "couette-sim (CLI, same steps): %s particle-steps/s, %s times SPARTA\n", rng(l1, l2), rng(l1 / s2, l2 / s1)
+        printf "%d run(s) each; ranges over the runs; ratio per run (same seed, run next to each other)\n", n
+        if (d > tol || d < -tol) { printf "compare.sh: collision rates differ by %.2f %% (> %s %%): not the same physics\n", d, tol > "/dev/stderr"; exit 3 }
+    }' "$work/runs"
+
+if [ "$KEEP" = 1 ]; then echo "kept: $work"; else rm -rf "$work"; fi
