@@ -47,7 +47,10 @@
 # steps), over STEPS - 10 steps. Collisions per particle-step: collisions (pairs) over
 # N and the steps; SPARTA's from its cumulative Ncollave. The gas heats slowly (mean
 # kinetic energy over (3/2) k T_w 1.00 -> 1.03 in 2000 steps), the rate with it
-# (0.0169 -> 0.0170). The machine's load (uptime) is printed first: other jobs on the
+# (0.0169 -> 0.0170). SPARTA starts its per-cell maximum of sigma g at 2 sigma v0
+# (couette at 6 sigma v0), so its first steps collide too little (step 1: 70 % of the
+# rate, step 2: 95 %): -0.2 % in the first window of 200 steps, gone after it; the
+# comparison without the first window is printed too. The machine's load (uptime) is printed first: other jobs on the
 # same core slow either code.
 set -eu
 
@@ -88,7 +91,7 @@ EOF
     [ -f "$src/Makefile" ] && [ -f "$src/MAKE/Makefile.serial" ] ||
         { echo "compare.sh: $SPARTA_SRC is not SPARTA's src/ folder" >&2; exit 2; }
     if [ ! -x "$src/spa_serial" ]; then
-        echo "building SPARTA: make -j$JOBS serial in $src (src/MAKE/Makefile.serial: $(sed -n 's/^CCFLAGS *= *//p' "$src/MAKE/Makefile.serial"))"
+        echo "building SPARTA: make -j$JOBS serial in $src (src/MAKE/Makefile.serial: $(sed -n 's/^CCFLAGS[[:space:]]*=[[:space:]]*//p' "$src/MAKE/Makefile.serial"))"
         ( cd "$src" && make -j"$JOBS" serial > make-serial.log 2>&1 ) ||
             { echo "compare.sh: make serial failed, see $src/make-serial.log" >&2; exit 1; }
     fi
@@ -161,7 +164,9 @@ awk '
     FNR == 1 { ++f }
     $1 == "window" { r[f, $2] = $4; e[f, $2] = $5; b[$2] = $3; if (f == 1) o[++n] = $2 }
     END { for (k = 1; k <= n; ++k) { a = o[k]
-        printf "  %5d-%-5d  %.5f (%.4f)  %.5f (%.4f)  %+.2f %%\n", a, b[a], r[1, a], e[1, a], r[2, a], e[2, a], 100 * (r[2, a] / r[1, a] - 1) } }' \
+        printf "  %5d-%-5d  %.5f (%.4f)  %.5f (%.4f)  %+.2f %%\n", a, b[a], r[1, a], e[1, a], r[2, a], e[2, a], 100 * (r[2, a] / r[1, a] - 1)
+        if (k > 1) { w = b[a] - a + 1; t1 += w * r[1, a]; t2 += w * r[2, a]; tw += w } }
+        if (tw) printf "  %5d-%-5d  %.5f           %.5f           %+.2f %%  (without the first window)\n", o[2], b[o[n]], t1 / tw, t2 / tw, 100 * (t2 / t1 - 1) }' \
     "$work/sparta.1" "$work/couette.1"
 
 echo
