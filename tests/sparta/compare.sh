@@ -24,6 +24,8 @@
 #   TOL         largest relative difference of the collision rates, in % [2]
 #   SIM         the couette-sim binary [build/couette-sim]; CC [cc], CFLAGS [-O2]
 #   KEEP        1: keep the work folder with the logs (printed) [0]
+# Exit status: 0; 1 a run failed; 2 usage (no SPARTA, no couette-sim); 3 the collision
+# rates (mean over the runs, all steps) differ by more than TOL %.
 #
 # The system (couette's units: lengths in l-bar, times in tau-bar = l-bar/v0, velocities
 # in v0 = sqrt(2 k T_w/m)): elastic hard spheres, one gas, walls at y = +-L/2 with
@@ -39,19 +41,23 @@
 # extent L in x and z; NTC with the per-cell running maximum of sigma g (SPARTA's
 # defaults), as couette does.
 #
-# Throughput = N x STEPS / wall seconds of the stepping alone. SPARTA: its "Loop time"
-# of the run (set-up, grid and particle creation excluded; includes its stats every W
+# Throughput = N x STEPS / seconds of the stepping alone, per CPU second of each code
+# (the table; on a shared core it leaves out the time other jobs had the core) and per
+# wall second (printed too; the same on an idle core). SPARTA: CPU, that of a run of
+# STEPS minus that of a run of 0 steps (the same set-up: input, grid, particles,
+# run set-up); wall, its "Loop time" (set-up excluded; both include its stats every W
 # steps). couette: tests/sparta/rate.c (built here against the repository's header),
-# the wall time of its couette_dsmc_advance calls; couette-sim (CLI=1): wall time of a
-# run of STEPS + 20 steps minus that of 10 + 20 (same start-up, same 20 averaging
-# steps), over STEPS - 10 steps. Collisions per particle-step: collisions (pairs) over
+# the CPU and wall time of its couette_dsmc_advance calls; couette-sim (CLI=1): a run
+# of STEPS + 20 steps minus one of 10 + 20 (same start-up, same 20 averaging steps),
+# over STEPS - 10 steps. Collisions per particle-step: collisions (pairs) over
 # N and the steps; SPARTA's from its cumulative Ncollave. The gas heats slowly (mean
 # kinetic energy over (3/2) k T_w 1.00 -> 1.03 in 2000 steps), the rate with it
 # (0.0169 -> 0.0170). SPARTA starts its per-cell maximum of sigma g at 2 sigma v0
 # (couette at 6 sigma v0), so its first steps collide too little (step 1: 70 % of the
 # rate, step 2: 95 %): -0.2 % in the first window of 200 steps, gone after it; the
-# comparison without the first window is printed too. The machine's load (uptime) is printed first: other jobs on the
-# same core slow either code.
+# comparison without the first window is printed too. The machine's load (uptime) is
+# printed first: other jobs slow either code, in wall time by taking the core, in CPU
+# time too (shared caches and memory bandwidth), if less.
 set -eu
 
 N=${N:-400000}
@@ -110,23 +116,36 @@ echo "machine: $(uname -m), $(nproc 2>/dev/null || echo '?') cores, pinned to co
 echo "work:    $work"
 
 now() { date +%s.%N; }
-run_sparta() {   # seed
-    ( cd "$work" && taskset -c "$CPU" "$SPARTA" -in in.couette -var N "$N" -var steps "$STEPS" \
-        -var seed "$1" -var W "$W" -log "log.sparta.$1" -screen none ) ||
-        { echo "compare.sh: SPARTA failed, see $work/log.sparta.$1" >&2; exit 1; }
+# CPU seconds (user + system) of the waited-for children of this shell, from `times`,
+# which must run in this shell: a $(...) subshell counts only its own children
+mark() { times > "$work/times.$1"; }
+cpu_since() {   # mark -> $secs, CPU seconds since it
+    times > "$work/times.now"
+    secs=$(awk 'FNR == 2 { split($1, u, "m"); split($2, s, "m"); t[++f] = u[1] * 60 + u[2] + s[1] * 60 + s[2] }
+         END { printf "%.3f", t[2] - t[1] }' "$work/times.$1" "$work/times.now")
+}
+run_sparta() {   # seed steps
+    ( cd "$work" && taskset -c "$CPU" "$SPARTA" -in in.couette -var N "$N" -var steps "$2" \
+        -var seed "$1" -var W "$W" -log "log.sparta.$1.$2" -screen none ) ||
+        { echo "compare.sh: SPARTA failed, see $work/log.sparta.$1.$2" >&2; exit 1; }
+}
+sparta() {   # seed: a run of STEPS and one of 0 steps (the same set-up), CPU-timed
+    mark s0; run_sparta "$1" "$STEPS"; cpu_since s0; cl=$secs
+    mark s1; run_sparta "$1" 0; cpu_since s1; cs=$secs
     # windows of collisions per particle-step and kinetic energy, then the throughput
-    awk -v W="$W" '
+    awk -v cl="$cl" -v cs="$cs" '
         /^Step CPU Np/ { on = 1; next }
-        /^Loop time of/ { on = 0; printf "rate %d %d %.4f %.6g\n", $NF == "particles" ? $(NF - 1) : 0, $(NF - 4), $4, $(NF - 1) * $(NF - 4) / $4; next }
+        /^Loop time of/ { on = 0; np = $(NF - 1); st = $(NF - 4)
+            printf "rate %d %d %.4f %.6g %.3f %.6g\n", np, st, $4, np * st / $4, cl - cs, np * st / (cl - cs); next }
         on && NF == 7 && $1 ~ /^[0-9]+$/ {
             c = $5 * $1
             if ($1 > 0) printf "window %d %d %.6f %.4f\n", s0 + 1, $1, (c - c0) / $3 / ($1 - s0), $7
             else printf "# KE at step 0 %.4f\n", $7
-            s0 = $1; c0 = c; tot = c; np = $3; last = $1
+            s0 = $1; c0 = c; tot = c; n = $3; last = $1
         }
-        END { printf "total %d %.6f\n", last, tot / np / last }' "$work/log.sparta.$1" > "$work/sparta.$1"
+        END { printf "total %d %.6f\n", last, tot / n / last }' "$work/log.sparta.$1.$STEPS" > "$work/sparta.$1"
 }
-run_rate() {   # seed
+couette() {   # seed
     taskset -c "$CPU" "$work/rate" "$N" "$STEPS" "$W" "$1" > "$work/couette.$1" ||
         { echo "compare.sh: rate failed" >&2; exit 1; }
 }
@@ -143,17 +162,18 @@ field() { awk -v k="$1" -v i="$2" '$1 == k { print $i }' "$3"; }
 
 i=1
 while [ "$i" -le "$RUNS" ]; do
-    if [ $((i % 2)) = 1 ]; then run_sparta "$i"; run_rate "$i"; else run_rate "$i"; run_sparta "$i"; fi
-    sp=$(field rate 5 "$work/sparta.$i"); cr=$(field rate 5 "$work/couette.$i")
-    line="run $i (seed $i): SPARTA $(field rate 4 "$work/sparta.$i") s, $sp /s; couette_dsmc.h $(field rate 4 "$work/couette.$i") s, $cr /s"
+    if [ $((i % 2)) = 1 ]; then sparta "$i"; couette "$i"; else couette "$i"; sparta "$i"; fi
+    S=$work/sparta.$i; C=$work/couette.$i
+    line="run $i (seed $i): SPARTA $(field rate 4 "$S") s wall $(field rate 5 "$S") /s, $(field rate 6 "$S") s CPU $(field rate 7 "$S") /s; couette_dsmc.h $(field rate 4 "$C") s wall $(field rate 5 "$C") /s, $(field rate 6 "$C") s CPU $(field rate 7 "$C") /s"
     if [ "$CLI" = 1 ]; then
-        tl=$(run_cli "$STEPS"); ts=$(run_cli 10)
-        cli=$(awk -v N="$N" -v s="$STEPS" -v tl="$tl" -v ts="$ts" 'BEGIN { printf "%.4g", N * (s - 10) / (tl - ts) }')
-        line="$line; couette-sim $tl - $ts s, $cli /s"
+        mark c0; tl=$(run_cli "$STEPS"); cpu_since c0; cl=$secs
+        mark c1; ts=$(run_cli 10); cpu_since c1; cs=$secs
+        cli=$(awk -v N="$N" -v s="$STEPS" -v a="$tl" -v b="$ts" -v c="$cl" -v d="$cs" 'BEGIN { printf "%.4g %.4g", N * (s - 10) / (a - b), N * (s - 10) / (c - d) }')
+        line="$line; couette-sim wall $tl - $ts s, CPU $cl - $cs s: $(echo "$cli" | awk '{ printf "%s /s wall, %s /s CPU", $1, $2 }')"
         echo "$cli" >> "$work/cli.rates"
     fi
     echo "$line"
-    echo "$i $sp $cr $(field total 3 "$work/sparta.$i") $(field total 3 "$work/couette.$i")" >> "$work/runs"
+    echo "$i $(field rate 7 "$S") $(field rate 7 "$C") $(field rate 5 "$S") $(field rate 5 "$C") $(field total 3 "$S") $(field total 3 "$C")" >> "$work/runs"
     i=$((i + 1))
 done
 
@@ -175,15 +195,18 @@ awk -v N="$N" -v steps="$STEPS" -v tol="$TOL" -v clif="$work/cli.rates" '
     function hi(x, y) { return y == "" || x > y ? x : y }
     function rng(a, b) { return a == b ? sprintf("%.3g", a) : sprintf("%.3g-%.3g", a, b) }
     { n++; s1 = lo($2, s1); s2 = hi($2, s2); c1 = lo($3, c1); c2 = hi($3, c2)
-      q = $3 / $2; q1 = lo(q, q1); q2 = hi(q, q2); cs += $4; cc += $5 }
+      q = $3 / $2; q1 = lo(q, q1); q2 = hi(q, q2)
+      w1 = lo($4, w1); w2 = hi($4, w2); v1 = lo($5, v1); v2 = hi($5, v2)
+      q = $5 / $4; p1 = lo(q, p1); p2 = hi(q, p2); cs += $6; cc += $7 }
     END {
-        while ((getline x < clif) > 0) { l1 = lo(x, l1); l2 = hi(x, l2) }
+        while ((getline x < clif) > 0) { split(x, y, " "); l1 = lo(y[2], l1); l2 = hi(y[2], l2); m1 = lo(y[1], m1); m2 = hi(y[1], m2) }
         cs /= n; cc /= n; d = 100 * (cc / cs - 1)
         printf "| particles | steps | SPARTA particle-steps/s | couette particle-steps/s | ratio | collisions/particle-step SPARTA | couette | diff |\n"
         printf "|---|---|---|---|---|---|---|---|\n"
         printf "| %.3g | %d | %s | %s | %s | %.5f | %.5f | %+.2f %% |\n", N, steps, rng(s1, s2), rng(c1, c2), rng(q1, q2), cs, cc, d
-        if (l1 != "") printf "couette-sim (CLI, same steps): %s particle-steps/s, %s times SPARTA\n", rng(l1, l2), rng(l1 / s2, l2 / s1)
-        printf "%d run(s) each; ranges over the runs; ratio per run (same seed, run next to each other)\n", n
+        printf "per CPU second of each code; per wall second: SPARTA %s, couette %s, ratio %s\n", rng(w1, w2), rng(v1, v2), rng(p1, p2)
+        if (l1 != "") printf "couette-sim (CLI, the same steps): %s /CPU-s (%s times SPARTA), %s /wall-s\n", rng(l1, l2), rng(l1 / s2, l2 / s1), rng(m1, m2)
+        printf "%d run(s) each; ranges over the runs; ratios per run (same seed, run next to each other)\n", n
         if (d > tol || d < -tol) { printf "compare.sh: collision rates differ by %.2f %% (> %s %%): not the same physics\n", d, tol > "/dev/stderr"; exit 3 }
     }' "$work/runs"
 

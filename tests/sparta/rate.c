@@ -3,8 +3,9 @@
    at +-U/2. Prints, per window of W steps, the gas-gas collisions per particle and
    step (each collision changes two particles) and the mean kinetic energy per
    particle over (3/2) k T_w, as SPARTA's stats do for its run; then the throughput:
-   N x steps over the wall time of the couette_dsmc_advance calls alone (set-up and
-   the per-window energy sums left out).
+   N x steps over the wall time and over the CPU time of this process spent in the
+   couette_dsmc_advance calls alone (set-up and the per-window energy sums left out;
+   on a shared core the CPU time leaves out the time other jobs had it).
 
      cc -O2 -std=c99 -I. -o rate tests/sparta/rate.c -lm
      ./rate N STEPS [W [SEED [L U LAYERS DT]]]
@@ -13,19 +14,19 @@
    Output lines (whitespace-separated, for awk):
      window STEP_FROM STEP_TO COLLISIONS_PER_PARTICLE_STEP KE_OVER_1.5kTw
      total STEPS COLLISIONS_PER_PARTICLE_STEP
-     rate N STEPS SECONDS PARTICLE_STEPS_PER_SECOND
+     rate N STEPS WALL_SECONDS PARTICLE_STEPS_PER_WALL_SECOND CPU_SECONDS PER_CPU_SECOND
 */
-#define _POSIX_C_SOURCE 199309L
+#define _POSIX_C_SOURCE 200112L
 #define COUETTE_DSMC_IMPLEMENTATION
 #include "couette_dsmc.h"
 #include <stdio.h>
 #include <stdlib.h>
 #include <time.h>
 
-static double now(void)
+static double now(clockid_t id)
 {
     struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
+    clock_gettime(id, &t);
     return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
 }
 
@@ -49,7 +50,7 @@ int main(int argc, char **argv)
     char msg[200];
     long N, steps, W, done = 0;
     uint64_t c0 = 0, c1 = 0, cstart;
-    double seconds = 0;
+    double seconds = 0, cpu = 0;
     if (argc < 3) {
         fprintf(stderr, "usage: rate N STEPS [W [SEED [L U LAYERS DT]]]\n");
         return 2;
@@ -89,10 +90,10 @@ int main(int argc, char **argv)
     c0 = cstart;
     while (done < steps) {
         long w = steps - done < W ? steps - done : W;
-        double t0 = now(), t1;
+        double t0 = now(CLOCK_MONOTONIC), p0 = now(CLOCK_PROCESS_CPUTIME_ID);
         long got = couette_dsmc_advance(sim, w);
-        t1 = now();
-        seconds += t1 - t0;
+        cpu += now(CLOCK_PROCESS_CPUTIME_ID) - p0;
+        seconds += now(CLOCK_MONOTONIC) - t0;
         if (got != w) {
             fprintf(stderr, "rate: advance stopped at step %ld\n", done + got);
             return 1;
@@ -104,7 +105,8 @@ int main(int argc, char **argv)
         done += w;
     }
     printf("total %ld %.6f\n", steps, (double)(c1 - cstart) / (double)N / (double)steps);
-    printf("rate %ld %ld %.4f %.6g\n", N, steps, seconds, (double)N * (double)steps / seconds);
+    printf("rate %ld %ld %.4f %.6g %.4f %.6g\n", N, steps, seconds, (double)N * (double)steps / seconds, cpu,
+           (double)N * (double)steps / cpu);
     free(mem);
     return 0;
 }
