@@ -84,7 +84,7 @@
 #include <stdint.h>
 
 #define COUETTE_DSMC_VERSION_STRING "0.1.0"
-#define COUETTE_DSMC_FORMAT_VERSION 1   /* checkpoint layout */
+#define COUETTE_DSMC_FORMAT_VERSION 2   /* checkpoint layout (2: relaxation debt, fixed-point clock) */
 
 #ifndef COUETTE_DSMC_DEF
 #ifdef COUETTE_DSMC_STATIC
@@ -323,13 +323,20 @@ COUETTE_DSMC_DEF void couette_xoshiro256_fill(void *g, uint64_t *buf, size_t n);
                                                 and its map's correction, f s (0: none), delta [3] */
 #define COUETTE_DSMC__ALIGN 64
 #define COUETTE_DSMC__FINITE(x) ((x) - (x) == 0.0)
+/* The relaxation clock is kept in fixed point, units of 2^-57: integer sums are exact
+   and associative, so a vector of particles can take its prefix sum of hazards in any
+   order and get the sequential loop's bits. A hazard nu dt is capped at 4 (a
+   relaxation probability of 0.98; nu dt is ~0.01 in the flows this code is for): with
+   a threshold -log(u) <= 36.74 (u >= 2^-53), a sum of 8 hazards stays below 2^63. */
+#define COUETTE_DSMC__HZ 144115188075855872.0    /* 2^57 */
+#define COUETTE_DSMC__HZ_CAP 4.0
 
 /* Field parameters of one layer for one species, set from the moments of the
    previous step (couette_dsmc__fields) and read by the particle pass. */
 typedef struct {               /* read for every particle: 40 bytes */
     double f;                  /* drag factor exp(-zeta_i2 dt/2): v -> f v + g */
     double gx, gy, gz;         /* (1 - f) u_i, u_i the species flow velocity */
-    double lam;                /* relaxation hazard nu_i dt */
+    uint64_t lam;              /* relaxation hazard nu_i dt, fixed point (COUETTE_DSMC__HZ) */
 } couette_dsmc__lay;
 typedef struct {               /* read at relaxations only */
     double rx, ry, rz, sr;     /* reference Maxwellian: centre u_i2, sqrt(T_i2/m_i) */
@@ -348,7 +355,7 @@ struct couette_dsmc {
     uint64_t rng_state[4];         /* built-in xoshiro256** */
     uint64_t rng_pos, rng_have_spare;
     double rng_spare;              /* cached second Box-Muller normal */
-    double hz_sum[3], hz_next[3];  /* relaxation clock per species (see the pass) */
+    uint64_t hz_sum[3], hz_next[3];  /* relaxation clock per species (see the pass), fixed point */
     size_t off_p[3][4];            /* particles: [species][y, vx, vy, vz] */
     size_t off_lay[3];             /* couette_dsmc__lay[layers] */
     size_t off_ref[3];             /* couette_dsmc__ref[layers] */
@@ -445,6 +452,20 @@ static double couette_dsmc__normal(couette_dsmc *s)
     s->rng_spare = r * COUETTE_DSMC_SIN(t);
     s->rng_have_spare = 1;
     return r * COUETTE_DSMC_COS(t);
+}
+
+/* a hazard nu dt in the clock's fixed point (capped, see COUETTE_DSMC__HZ) */
+static uint64_t couette_dsmc__hazard(double x)
+{
+    if (!(x > 0)) return 0;
+    if (x > COUETTE_DSMC__HZ_CAP) x = COUETTE_DSMC__HZ_CAP;
+    return (uint64_t)(x * COUETTE_DSMC__HZ + 0.5);
+}
+
+/* the clock's next threshold, Exp(1) in fixed point */
+static uint64_t couette_dsmc__threshold(couette_dsmc *s)
+{
+    return (uint64_t)(-COUETTE_DSMC_LOG(couette_dsmc__uniform(s)) * COUETTE_DSMC__HZ);
 }
 
 /* ---------------------------------------------------------------------------------
@@ -677,7 +698,7 @@ static void couette_dsmc__correct(couette_dsmc *s, int sp, int pay)
            own map (the relaxed particles bypass the correction: the part of it they do
            not receive stays in the debt): each particle relaxes with p = 1 - exp(-lam),
            its new velocity has mean u + fh (c - u) and d fh^2 sr^2 of variance about it */
-        p = -COUETTE_DSMC_EXPM1(-F[I].lam);
+        p = -COUETTE_DSMC_EXPM1(-(double)F[I].lam / COUETTE_DSMC__HZ);
         if (!(N >= 1) || !(p > 0)) continue;
         ev[0] = R[I].ux + R[I].fh * (R[I].rx - R[I].ux);
         ev[1] = R[I].uy + R[I].fh * (R[I].ry - R[I].uy);
@@ -711,7 +732,7 @@ static void couette_dsmc__model_fields(couette_dsmc *s)
             for (I = 0; I <= c->layers; ++I) {
                 F[I].f = 1.0;
                 F[I].gx = F[I].gy = F[I].gz = 0.0;
-                F[I].lam = 0.0;
+                F[I].lam = 0;
             }
         }
         return;
@@ -739,7 +760,7 @@ static void couette_dsmc__model_fields(couette_dsmc *s)
         zeta = zs * nu;
         g[I].f = COUETTE_DSMC_EXP(-0.5 * zeta * dt);
         g[I].gx = (1.0 - g[I].f) * u2[0]; g[I].gy = (1.0 - g[I].f) * u2[1]; g[I].gz = (1.0 - g[I].f) * u2[2];
-        g[I].lam = nu * dt;
+        g[I].lam = couette_dsmc__hazard(nu * dt);
         gr[I].rx = u2[0]; gr[I].ry = u2[1]; gr[I].rz = u2[2];
         gr[I].ux = u2[0]; gr[I].uy = u2[1]; gr[I].uz = u2[2];
         gr[I].fh = COUETTE_DSMC_EXP(-0.25 * zeta * dt);
@@ -763,7 +784,7 @@ static void couette_dsmc__model_fields(couette_dsmc *s)
                (1.0 + (mu * T2 + 1.5 * mu * du2 / d) / T1 * (1.0 - 2.0 / d * couette_dsmc__inv_count(s, 1, I)));
         im[I].f = COUETTE_DSMC_EXP(-0.5 * zeta * dt);
         im[I].gx = (1.0 - im[I].f) * u1[0]; im[I].gy = (1.0 - im[I].f) * u1[1]; im[I].gz = (1.0 - im[I].f) * u1[2];
-        im[I].lam = nu * dt;
+        im[I].lam = couette_dsmc__hazard(nu * dt);
         ir[I].ux = u1[0]; ir[I].uy = u1[1]; ir[I].uz = u1[2];
         ir[I].fh = COUETTE_DSMC_EXP(-0.25 * zeta * dt);
         ir[I].rx = (mu * u1[0] + u2[0]) / (1.0 + mu);
@@ -920,7 +941,7 @@ typedef struct {                     /* what the particle loop carries */
     double *acc, *samp;
     double *Y, *VX, *VY, *VZ;
     double h, inv_dy, dt, hdt;       /* hdt = dt/2 */
-    double hz, E;                    /* relaxation clock: hazard sum, threshold */
+    uint64_t hz, E;                  /* relaxation clock: hazard sum, threshold (fixed point) */
     long nrelax;
     int sp;
     int wb, wn[2];                   /* sampled at a wall: block parity, counts, */
@@ -938,14 +959,14 @@ static COUETTE_DSMC__HOT_INLINE void couette_dsmc__move_one(couette_dsmc__pass_c
     const double h = P->h;
     const couette_dsmc__lay *L = P->F + (int)((y + h) * P->inv_dy);   /* y in [-h, h] */
     P->hz += L->lam;
-    if (P->hz >= P->E) {                                     /* relaxation to f_i2 */
+    if (P->hz > P->E) {                                      /* relaxation to f_i2 */
         double t[3];                                         /* (x, v, w never have */
         t[0] = x; t[1] = v; t[2] = w;                        /* their address taken) */
         couette_dsmc__relax(P->s, P->sp, (int)(L - P->F), t, t + 1, t + 2, dq);   /* and its drag */
         relaxed = 1;
         x = t[0]; v = t[1]; w = t[2];
-        P->hz = 0.0;
-        P->E = -COUETTE_DSMC_LOG(couette_dsmc__uniform(P->s));
+        P->hz = 0;
+        P->E = couette_dsmc__threshold(P->s);
         ++P->nrelax;
     } else {
         x = L->f * x + L->gx;                                /* drag, (MC2) */
@@ -984,11 +1005,11 @@ static COUETTE_DSMC__HOT_INLINE int couette_dsmc__move_two(couette_dsmc__pass_ct
     const __m128i I = _mm_cvttpd_epi32(_mm_mul_pd(_mm_add_pd(y, H), P->INV2));
     const couette_dsmc__lay *L0 = P->F + (uint32_t)_mm_cvtsi128_si32(I);
     const couette_dsmc__lay *L1 = P->F + (uint32_t)_mm_cvtsi128_si32(_mm_shuffle_epi32(I, 1));
-    double hz = P->hz + L0->lam;
+    uint64_t hz = P->hz + L0->lam;
     __m128d f, x, v, w, yn;
-    if (hz >= P->E) return 0;
+    if (hz > P->E) return 0;
     hz += L1->lam;
-    if (hz >= P->E) return 0;
+    if (hz > P->E) return 0;
     f = _mm_set_pd(L1->f, L0->f);
     v = _mm_add_pd(_mm_mul_pd(f, _mm_loadu_pd(P->VY + k)), _mm_set_pd(L1->gy, L0->gy));
     yn = _mm_add_pd(y, _mm_mul_pd(v, P->DT2));
@@ -1336,8 +1357,8 @@ COUETTE_DSMC_DEF int couette_dsmc_init(void *mem, size_t size, const couette_dsm
         COUETTE_DSMC_MEMCPY(s->rng_state, g.s, sizeof g.s);
     }
     s->rng_pos = COUETTE_DSMC__NRNG;            /* empty buffer */
-    s->hz_next[1] = -COUETTE_DSMC_LOG(couette_dsmc__uniform(s));
-    s->hz_next[2] = -COUETTE_DSMC_LOG(couette_dsmc__uniform(s));
+    s->hz_next[1] = couette_dsmc__threshold(s);
+    s->hz_next[2] = couette_dsmc__threshold(s);
     /* total equilibrium at T_w: uniform positions, Maxwellian velocities, u = 0 */
     for (sp = 2; sp >= 1; --sp) {
         long n = sp == 1 ? c->N1 : c->N2;
@@ -2261,20 +2282,22 @@ static int couette_dsmc__check_state(couette_dsmc *s, const unsigned char *img, 
     if (s->fill || s->fill_state)
         return couette_dsmc__why(msg, len, COUETTE_DSMC_EFORMAT, "generator callback pointers in the image (save stores none)");
     /* relaxation clocks: after each particle either it relaxed (sum 0, a new threshold
-       -log(u), which is -0 for u = 1) or the sum stayed below the threshold; the
-       Boltzmann mode's hazards are 0 */
+       -log(u), 0 for u = 1) or the sum stayed at or below the threshold (a particle
+       relaxes when the sum exceeds it); the Boltzmann mode's hazards are 0 */
     for (sp = 0; sp < 3; ++sp) {
-        double e = s->hz_next[sp], z = s->hz_sum[sp];
+        uint64_t e = s->hz_next[sp], z = s->hz_sum[sp];
         if (sp == 0) {
             if (e != 0 || z != 0)
-                return couette_dsmc__why(msg, len, COUETTE_DSMC_EFORMAT, "unused relaxation clock [0] not zero (%g, %g)", z, e);
+                return couette_dsmc__why(msg, len, COUETTE_DSMC_EFORMAT, "unused relaxation clock [0] not zero (%g, %g)",
+                                         (double)z, (double)e);
             continue;
         }
-        if (!((e > 0 || (e == 0 && signbit(e))) && e <= emax))
-            return couette_dsmc__why(msg, len, COUETTE_DSMC_EFORMAT, "relaxation clock of species %d: hz_next = %g outside (0, %.4g]", sp, e, emax);
-        if (!(z == 0 || (z > 0 && z < e && !boltz)))
-            return couette_dsmc__why(msg, len, COUETTE_DSMC_EFORMAT, "relaxation clock of species %d: hz_sum = %g not in [0, hz_next = %g)%s",
-                                     sp, z, e, boltz ? " (0 in the Boltzmann mode)" : "");
+        if (!((double)e <= emax * COUETTE_DSMC__HZ))
+            return couette_dsmc__why(msg, len, COUETTE_DSMC_EFORMAT, "relaxation clock of species %d: hz_next = %g outside [0, %.4g]",
+                                     sp, (double)e / COUETTE_DSMC__HZ, emax);
+        if (!(z == 0 || (z <= e && !boltz)))
+            return couette_dsmc__why(msg, len, COUETTE_DSMC_EFORMAT, "relaxation clock of species %d: hz_sum = %g not in [0, hz_next = %g]%s",
+                                     sp, (double)z / COUETTE_DSMC__HZ, (double)e / COUETTE_DSMC__HZ, boltz ? " (0 in the Boltzmann mode)" : "");
     }
 
     /* the image but the particles, which follow block by block */

@@ -203,11 +203,11 @@ E(e_step_big, s->step = s->steps_total + 1)
 E(e_step_neg, s->step = -1)
 E(e_samples, s->samples[0] += 1)
 E(e_samples_beyond, s->samples[20] = 1)
-E(e_hz_next0, s->hz_next[2] = 0.0)
-E(e_hz_next_big, s->hz_next[2] = 40.0)
-E(e_hz_next_nan, s->hz_next[1] = NAN)
-E(e_hz_sum, s->hz_sum[2] = s->hz_next[2])
-E(e_hz_sum_neg, s->hz_sum[1] = -1e-3)
+E(e_hz_next0, (s->hz_next[2] = 0, s->hz_sum[2] = 1000))
+E(e_hz_next_big, s->hz_next[2] = (uint64_t)(40.0 * COUETTE_DSMC__HZ))
+E(e_hz_next_nan, s->hz_next[1] = UINT64_MAX)
+E(e_hz_sum, (s->hz_next[2] = 100000000000000000ULL, s->hz_sum[2] = s->hz_next[2] + 1))
+E(e_hz_sum_neg, s->hz_sum[1] = UINT64_MAX)
 E(e_hz_unused, s->hz_next[0] = 1.0)
 E(e_y_far, P2(s, 0)[17] = 1e6)
 E(e_y_nan, P2(s, 0)[3] = NAN)
@@ -226,7 +226,7 @@ E(e_acc, COUETTE_DSMC__PTR(s, s->off_acc[2], double)[COUETTE_DSMC__ACC * 2 + 1] 
 E(e_acc_count, COUETTE_DSMC__PTR(s, s->off_acc[2], double)[COUETTE_DSMC__ACC * 2] += 1)
 E(e_acc_pad, COUETTE_DSMC__PTR(s, s->off_acc[1], double)[COUETTE_DSMC__ACC * 1 + 6] = 1.0)
 E(e_lay, COUETTE_DSMC__PTR(s, s->off_lay[2], couette_dsmc__lay)[1].f = 0.9)
-E(e_lay_top, COUETTE_DSMC__PTR(s, s->off_lay[1], couette_dsmc__lay)[s->cfg.layers].lam = 0.5)
+E(e_lay_top, COUETTE_DSMC__PTR(s, s->off_lay[1], couette_dsmc__lay)[s->cfg.layers].lam = 12345)
 E(e_ref, COUETTE_DSMC__PTR(s, s->off_ref[2], couette_dsmc__ref)[0].sr += 1e-9)
 E(e_pad, pad(s, 0))
 E(e_pad_end, pad(s, 1))
@@ -242,9 +242,9 @@ E(e_gmax_zero, COUETTE_DSMC__PTR(s, s->off_gmax, double)[3] = 0.0)
 E(e_gmax_huge, COUETTE_DSMC__PTR(s, s->off_gmax, double)[s->cfg.layers + 2] = 1e300)
 E(e_gmax_nan, COUETTE_DSMC__PTR(s, s->off_gmax, double)[0] = NAN)
 E(e_gmax_top, COUETTE_DSMC__PTR(s, s->off_gmax, double)[s->cfg.layers] = 7.0)
-E(e_hz_sum_bz, s->hz_sum[2] = 0.1)
+E(e_hz_sum_bz, s->hz_sum[2] = 1000)
 E(e_magic, s->magic ^= 1)
-E(e_version, s->version = 2)
+E(e_version, s->version = 1)
 E(e_block, s->block_size += 64)
 E(e_cfg_n2, s->cfg.N2 = 0)
 E(e_cfg_layers, s->cfg.layers += 1)
@@ -273,11 +273,11 @@ static const target g_targets[] = {
     {"negative step", e_step_neg, ANY, ANY, 1, "step -1"},
     {"samples of batch 0", e_samples, ANY, ANY, 3, "samples[0]"},
     {"samples beyond the batches", e_samples_beyond, ANY, ANY, 3, "samples[20]"},
-    {"hz_next = 0", e_hz_next0, ANY, ANY, 3, "hz_next"},
+    {"hz_sum above hz_next = 0", e_hz_next0, ANY, ANY, 3, "hz_sum"},
     {"hz_next = 40", e_hz_next_big, ANY, ANY, 3, "hz_next"},
-    {"hz_next NaN", e_hz_next_nan, ANY, ANY, 0, "hz_next"},
-    {"hz_sum = hz_next", e_hz_sum, ANY, ANY, 3, "hz_sum"},
-    {"hz_sum < 0", e_hz_sum_neg, ANY, ANY, 3, "hz_sum"},
+    {"hz_next = 2^64 - 1", e_hz_next_nan, ANY, ANY, 0, "hz_next"},
+    {"hz_sum above hz_next", e_hz_sum, ANY, ANY, 3, "hz_sum"},
+    {"hz_sum = 2^64 - 1", e_hz_sum_neg, ANY, ANY, 3, "hz_sum"},
     {"hz_sum in the Boltzmann mode", e_hz_sum_bz, COUETTE_DSMC_BOLTZMANN, ANY, 3, "hz_sum"},
     {"unused clock", e_hz_unused, ANY, ANY, 3, "clock [0]"},
     {"particle at y = 1e6", e_y_far, ANY, ANY, 3, "particle 17 of species 2 outside the walls (y = 1e+06)"},
@@ -317,7 +317,7 @@ static const target g_targets[] = {
     {"g_max at step 0", e_gmax_zero, COUETTE_DSMC_BOLTZMANN, ANY, 0, "g_max"},
     {"unused g_max", e_gmax_top, COUETTE_DSMC_BOLTZMANN, ANY, 3, "g_max"},
     {"magic", e_magic, ANY, ANY, 3, "magic"},
-    {"version", e_version, ANY, ANY, 3, "version 2"},
+    {"version", e_version, ANY, ANY, 3, "version 1"},
     {"block size", e_block, ANY, ANY, 3, "block size"},
     {"configuration", e_cfg_n2, ANY, ANY, 3, "invalid configuration: N2"},
     {"layers", e_cfg_layers, ANY, ANY, 3, "block size"},

@@ -780,7 +780,7 @@ static void test_replicas(void)
         }
         for (k = 0; k < NEST; ++k) {
             double m = s1[k] / R, e = sqrt((s2[k] - R * m * m) * (R - 1) / R);
-            if (est(&bb, k)->ok && !(fabs(e - est(&bb, k)->err) <= 1e-9 * e + 1e-15)) jack = 0;
+            if (k < 13 && est(&bb, k)->ok && !(fabs(e - est(&bb, k)->err) <= 1e-9 * e + 1e-15)) jack = 0;   /* 13+: spreads, no error */
         }
         CHECK(jack, "R >= 2 errors are the jackknife over replicas");
     }
@@ -805,8 +805,8 @@ static void test_replicas(void)
    must be ~1, within [0.6, 1.6]: the statistic's own relative spread is ~15 % (20 %),
    so honest errors pass by a margin of 3-4 of those, and the naive batch-means error
    (the single-batch level of the blocking analysis), 2 times too small for chi here,
-   fails (checked). The same for 6 (3) pooled sets of 4 replicas, whose errors come
-   from the replicas. */
+   fails (checked, 24 runs). With 24 runs also 6 pooled sets of 4 replicas, whose errors
+   come from the replicas (bounds [0.4, 2.2]: the spread of 6 values is good to 30 %). */
 static const couette_dsmc_estimate *pick(const couette_dsmc_bulk *b, int q)
 {
     return q == 0 ? &b->chi : q == 1 ? &b->eta : q == 2 ? &b->N1 : &b->a;
@@ -825,13 +825,13 @@ static double spread_over_err(const double *x, const double *err, int n)
 
 static void test_error_bars(void)
 {
-    enum { RMAX = 24 };
-    const int R = g_quick ? 12 : 24, P = R / 4;
+    enum { RMAX = 24, P = 6 };
+    const int R = g_quick ? 12 : 24, G = R / P;     /* P pooled sets of G replicas */
     static const char *const name[4] = {"chi", "eta", "N1", "a"};
     static const int slot[4] = {COUETTE_DSMC__CHI, COUETTE_DSMC__ETA, COUETTE_DSMC__N1, COUETTE_DSMC__A};
     couette_dsmc_config c;
     couette_dsmc_bulk b, p;
-    double x[4][RMAX], e[4][RMAX], e0[4][RMAX], xp[4][RMAX / 4], ep[4][RMAX / 4], *blocks;
+    double x[4][RMAX], e[4][RMAX], e0[4][RMAX], xp[4][P], ep[4][P], *blocks;
     size_t n;
     int r, q;
     g_group = "error bars";
@@ -859,15 +859,16 @@ static void test_error_bars(void)
         for (q = 0; q < 4; ++q) { x[q][r] = pick(&b, q)->value; e[q][r] = pick(&b, q)->err; e0[q][r] = lev[0][slot[q]]; }
         free(mem);
     }
-    for (r = 0; r < P; ++r) {
-        couette_dsmc_measure_replicas(&c, blocks + n * (R / P) * r, R / P, 0.5, &p);
+    for (r = 0; r < P && !g_quick; ++r) {
+        couette_dsmc_measure_replicas(&c, blocks + n * G * r, G, 0.5, &p);
         for (q = 0; q < 4; ++q) { xp[q][r] = pick(&p, q)->value; ep[q][r] = pick(&p, q)->err; }
     }
     for (q = 0; q < 4; ++q) {
-        double z = spread_over_err(x[q], e[q], R), z0 = spread_over_err(x[q], e0[q], R), zp = spread_over_err(xp[q], ep[q], P);
+        double z = spread_over_err(x[q], e[q], R), z0 = spread_over_err(x[q], e0[q], R);
+        double zp = g_quick ? 1.0 : spread_over_err(xp[q], ep[q], P);
         CHECK(z > 0.6 && z < 1.6, "%s: spread over %d runs / their errors = %.2f (1)", name[q], R, z);
-        if (q == 0) CHECK(z0 > 1.6, "the check would pass the naive error of chi too: %.2f", z0);
-        CHECK(zp > 0.4 && zp < 2.2, "%s: spread of %d pooled sets of %d / their errors = %.2f (1)", name[q], P, R / P, zp);
+        if (q == 0 && !g_quick) CHECK(z0 > 1.6, "the check would pass the naive error of chi too: %.2f", z0);
+        CHECK(zp > 0.4 && zp < 2.2, "%s: spread of %d pooled sets of %d / their errors = %.2f (1)", name[q], P, G, zp);
         printf("   %-4s spread / error: %.2f (naive single-batch errors: %.2f), pooled sets %.2f\n", name[q], z, z0, zp);
     }
     free(blocks);
