@@ -44,7 +44,7 @@ static void usage(FILE *f)
         "  --dt X               time step [0.003]\n"
         "  --t-transient T      time before averaging [50]\n"
         "  --t-average T        averaging time [200]\n"
-        "  --batches B          batches for the error bars, 2..64 [10]\n"
+        "  --batches B          batches for the error bars, 2..64 [64]\n"
         "  --sample-every K     steps between samples [10]\n"
         "  --seed S             seed of the generator [1]\n"
         "  --start-sheared      start from u_x = U y/L instead of rest (reaches the steady\n"
@@ -253,7 +253,9 @@ static void row(const char *q, const couette_dsmc_estimate *e, int have_theory, 
 {
     if (e->ok) printf("%s\t%.6g\t%.2g", q, e->value, e->err);
     else printf("%s\t-\t-", q);
-    if (have_theory) printf("\t%.6g\n", theory);
+    if (have_theory) printf("\t%.6g", theory);
+    else printf("\t-");
+    if (e->ok) printf("\t%d\n", e->err_ok ? 1 : 0);
     else printf("\t-\n");
 }
 
@@ -461,7 +463,7 @@ int main(int argc, char **argv)
         have = b.a.ok && couette_impurity_solve(&sys, b.a.value, &th) == COUETTE_OK;
         if (!have)
             fprintf(stderr, "couette-sim: no theory at the measured a = %g (below a_min?)\n", b.a.value);
-        printf("quantity\tdsmc\tstderr\ttheory\n");
+        printf("quantity\tdsmc\tstderr\ttheory\terr_ok\n");
         row("a", &b.a, 0, 0);
         row("gamma", &b.gamma, have, th.gas.gamma);
         row("chi", &b.chi, have, th.chi);
