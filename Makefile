@@ -8,6 +8,10 @@ LDLIBS  := -lm
 WARN    := -Wall -Wextra -Werror -pedantic
 SAN     := -O1 -g -fno-omit-frame-pointer -fsanitize=address,undefined -fno-sanitize-recover=all
 B       := build
+# The programs are built for this CPU where the compiler takes -march=native (the
+# stepper's AVX2/AVX-512 loops; results bitwise those of a portable build, which
+# `make NATIVE=` gives). The library itself is portable C99 with a scalar fallback.
+NATIVE  ?= $(shell $(CC) -march=native -E -x c /dev/null >/dev/null 2>&1 && echo -march=native)
 
 HDR     := couette.h
 DHDR    := couette_dsmc.h
@@ -24,12 +28,12 @@ $(B)/coefficients: examples/coefficients.c $(HDR) | $(B)
 	$(CC) $(CFLAGS) -std=c99 $(WARN) -o $@ $< $(LDLIBS)
 
 $(B)/couette-sim: examples/simulate.c $(HDR) $(DHDR) | $(B)
-	$(CC) $(CFLAGS) -std=c99 $(WARN) -o $@ $< $(LDLIBS)
+	$(CC) $(CFLAGS) $(NATIVE) -std=c99 $(WARN) -o $@ $< $(LDLIBS)
 
 # ---- tests: C99 and C11 with warnings as errors, ASan+UBSan, link tests ----
 TESTS := $(B)/test_c99 $(B)/test_c11 $(B)/test_sanitize $(B)/test_solver $(B)/test_solver_sanitize_quick \
          $(B)/test_link $(B)/test_static \
-         $(B)/test_simd $(B)/test_cpp11 $(B)/test_cpp11_clang $(B)/test_cpp17_clang \
+         $(B)/test_simd $(B)/test_simd_native $(B)/test_simd_avx2 $(B)/test_cpp11 $(B)/test_cpp11_clang $(B)/test_cpp17_clang \
          $(B)/test_dsmc $(B)/test_dsmc_c11_quick $(B)/test_dsmc_sanitize_quick \
          $(B)/fuzz_checkpoint tests/test_cli.sh
 
@@ -54,6 +58,11 @@ $(B)/test_static: tests/static_a.c tests/static_b.c $(HDR) | $(B)
 # the SSE2 particle loop against the scalar one (COUETTE_DSMC_NO_SIMD), bitwise
 $(B)/test_simd: tests/simd_a.c tests/simd_b.c tests/simd_run.h $(DHDR) | $(B)
 	$(CC) $(CFLAGS) -std=c99 $(WARN) -o $@ tests/simd_a.c tests/simd_b.c $(LDLIBS)
+# the same for this CPU's widest loop, and for the AVX2 one (skipped on a CPU without)
+$(B)/test_simd_native: tests/simd_a.c tests/simd_b.c tests/simd_run.h $(DHDR) | $(B)
+	$(CC) $(CFLAGS) $(NATIVE) -std=c99 $(WARN) -o $@ tests/simd_a.c tests/simd_b.c $(LDLIBS)
+$(B)/test_simd_avx2: tests/simd_a.c tests/simd_b.c tests/simd_run.h $(DHDR) | $(B)
+	$(CC) $(CFLAGS) -mavx2 -std=c99 $(WARN) -o $@ tests/simd_a.c tests/simd_b.c $(LDLIBS)
 
 # C++ hosts: both headers as C++ (their _STATIC copy) against the C copy of
 # tests/cpp_ref.c, bitwise; $(CXX) at C++11, $(CLANGXX) at C++11 and C++17
@@ -100,8 +109,9 @@ figures: all
 	@sh examples/figures.sh
 
 # ---- benchmarks and reports ----
+# -O3 and this CPU for the stepper and the streaming loop it is compared with alike
 $(B)/bench: tests/bench.c tests/bench_baseline.h $(HDR) $(DHDR) | $(B)
-	$(CC) -O2 -std=c99 -Wall -Wextra -o $@ $< $(LDLIBS)
+	$(CC) -O3 $(NATIVE) -std=c99 -Wall -Wextra -o $@ $< $(LDLIBS)
 bench: $(B)/bench
 	@$(B)/bench
 

@@ -269,13 +269,30 @@ COUETTE_DSMC_DEF void couette_xoshiro256_fill(void *g, uint64_t *buf, size_t n);
 #include <stdarg.h>
 #include <string.h>
 /* the particle loop takes two particles at a time in SSE2 where the compiler targets
-   it (all x86-64); COUETTE_DSMC_NO_SIMD selects the scalar loop, with bitwise the
-   same results */
+   it (all x86-64), and moves 4 (AVX2) or 8 (AVX-512F with DQ) at a time where the
+   build targets those (-mavx2, -march=native, ...); COUETTE_DSMC_NO_SIMD selects the
+   scalar loop. All give bitwise the same results: each lane does the scalar path's
+   operations in its order (no fused multiply-add), the relaxation clock is an integer
+   sum, and a vector that relaxes or meets a wall is done by the scalar path. */
 #if !defined(COUETTE_DSMC_NO_SIMD) && (defined(__SSE2__) || defined(_M_X64) || (defined(_M_IX86_FP) && _M_IX86_FP >= 2))
 #define COUETTE_DSMC__SSE2 1
 #include <emmintrin.h>
 #else
 #define COUETTE_DSMC__SSE2 0
+#endif
+#if COUETTE_DSMC__SSE2 && defined(__AVX512F__) && defined(__AVX512DQ__)
+#define COUETTE_DSMC__WIDE 8
+#include <immintrin.h>
+#elif COUETTE_DSMC__SSE2 && defined(__AVX2__)
+#define COUETTE_DSMC__WIDE 4
+#include <immintrin.h>
+#else
+#define COUETTE_DSMC__WIDE 0
+#endif
+/* a * b + c must stay two roundings (the lanes do them apart): clang contracts them
+   into a fused multiply-add by default where the target has one */
+#if defined(__clang__)
+#pragma STDC FP_CONTRACT OFF
 #endif
 
 #ifndef COUETTE_DSMC_EXP
@@ -1023,6 +1040,73 @@ static COUETTE_DSMC__HOT_INLINE int couette_dsmc__move_two(couette_dsmc__pass_ct
 }
 #endif
 
+#if COUETTE_DSMC__WIDE == 8
+/* Particles k..k+7 in AVX-512 lanes, when none relaxes nor meets a wall (otherwise it
+   returns 0 having changed nothing): the layer fields by gathers (the field struct is
+   5 words), the clock's prefix sum over the lanes in integers (exact, so equal to the
+   sequential sums), then the scalar path's drag and flight lane by lane. */
+static COUETTE_DSMC__HOT_INLINE int couette_dsmc__move_wide(couette_dsmc__pass_ctx *P, long k)
+{
+    const __m512d H = _mm512_set1_pd(P->h);
+    const __m512d y = _mm512_loadu_pd(P->Y + k);
+    const __m512i I = _mm512_cvtepi32_epi64(_mm512_cvttpd_epi32(_mm512_mul_pd(_mm512_add_pd(y, H), _mm512_set1_pd(P->inv_dy))));
+    const __m512i W = _mm512_add_epi64(_mm512_slli_epi64(I, 2), I);          /* 5 words a layer */
+    const double *F = (const double *)P->F;
+    const __m512i lam = _mm512_i64gather_epi64(W, (const long long *)(F + 4), 8);
+    const __m512i zero = _mm512_setzero_si512();
+    __m512i hz = lam;                                                        /* prefix sums */
+    __m512d f, x, v, w, yn;
+    hz = _mm512_add_epi64(hz, _mm512_alignr_epi64(hz, zero, 7));
+    hz = _mm512_add_epi64(hz, _mm512_alignr_epi64(hz, zero, 6));
+    hz = _mm512_add_epi64(hz, _mm512_alignr_epi64(hz, zero, 4));
+    hz = _mm512_add_epi64(hz, _mm512_set1_epi64((long long)P->hz));
+    if (_mm512_cmpgt_epu64_mask(hz, _mm512_set1_epi64((long long)P->E))) return 0;
+    f = _mm512_i64gather_pd(W, F, 8);
+    v = _mm512_add_pd(_mm512_mul_pd(f, _mm512_loadu_pd(P->VY + k)), _mm512_i64gather_pd(W, F + 2, 8));
+    yn = _mm512_add_pd(y, _mm512_mul_pd(v, _mm512_set1_pd(P->dt)));
+    if (_mm512_cmp_pd_mask(_mm512_abs_pd(yn), H, _CMP_GT_OQ)) return 0;
+    x = _mm512_add_pd(_mm512_mul_pd(f, _mm512_loadu_pd(P->VX + k)), _mm512_i64gather_pd(W, F + 1, 8));
+    w = _mm512_add_pd(_mm512_mul_pd(f, _mm512_loadu_pd(P->VZ + k)), _mm512_i64gather_pd(W, F + 3, 8));
+    P->hz = (uint64_t)_mm_extract_epi64(_mm512_extracti64x2_epi64(hz, 3), 1);   /* the last lane's sum */
+    _mm512_storeu_pd(P->Y + k, yn); _mm512_storeu_pd(P->VX + k, x);
+    _mm512_storeu_pd(P->VY + k, v); _mm512_storeu_pd(P->VZ + k, w);
+    return 1;
+}
+#elif COUETTE_DSMC__WIDE == 4
+/* Particles k..k+3 in AVX2 lanes, as the AVX-512 path (see there) */
+static COUETTE_DSMC__HOT_INLINE int couette_dsmc__move_wide(couette_dsmc__pass_ctx *P, long k)
+{
+    const __m256d H = _mm256_set1_pd(P->h);
+    const __m256d y = _mm256_loadu_pd(P->Y + k);
+    const __m256i I = _mm256_cvtepi32_epi64(_mm256_cvttpd_epi32(_mm256_mul_pd(_mm256_add_pd(y, H), _mm256_set1_pd(P->inv_dy))));
+    const __m256i W = _mm256_add_epi64(_mm256_slli_epi64(I, 2), I);
+    const double *F = (const double *)P->F;
+    const __m256i lam = _mm256_i64gather_epi64((const long long *)(F + 4), W, 8);
+    __m256i hz = lam, t;
+    __m256d f, x, v, w, yn, mask;
+    /* prefix sum over 4 lanes: shift by one lane, then by two (within and across the
+       128-bit halves) */
+    t = _mm256_permute4x64_epi64(hz, 0x90);                 /* (h0, h0, h1, h2) */
+    hz = _mm256_add_epi64(hz, _mm256_blend_epi32(t, _mm256_setzero_si256(), 0x03));
+    t = _mm256_permute4x64_epi64(hz, 0x40);                 /* (h0, h0, h0, h1) */
+    hz = _mm256_add_epi64(hz, _mm256_blend_epi32(t, _mm256_setzero_si256(), 0x0f));
+    hz = _mm256_add_epi64(hz, _mm256_set1_epi64x((long long)P->hz));
+    /* values stay below 2^63 (see COUETTE_DSMC__HZ): a signed compare is exact */
+    if (_mm256_movemask_pd(_mm256_castsi256_pd(_mm256_cmpgt_epi64(hz, _mm256_set1_epi64x((long long)P->E))))) return 0;
+    f = _mm256_i64gather_pd(F, W, 8);
+    v = _mm256_add_pd(_mm256_mul_pd(f, _mm256_loadu_pd(P->VY + k)), _mm256_i64gather_pd(F + 2, W, 8));
+    yn = _mm256_add_pd(y, _mm256_mul_pd(v, _mm256_set1_pd(P->dt)));
+    mask = _mm256_cmp_pd(_mm256_andnot_pd(_mm256_set1_pd(-0.0), yn), H, _CMP_GT_OQ);
+    if (_mm256_movemask_pd(mask)) return 0;
+    x = _mm256_add_pd(_mm256_mul_pd(f, _mm256_loadu_pd(P->VX + k)), _mm256_i64gather_pd(F + 1, W, 8));
+    w = _mm256_add_pd(_mm256_mul_pd(f, _mm256_loadu_pd(P->VZ + k)), _mm256_i64gather_pd(F + 3, W, 8));
+    P->hz = (uint64_t)_mm256_extract_epi64(hz, 3);
+    _mm256_storeu_pd(P->Y + k, yn); _mm256_storeu_pd(P->VX + k, x);
+    _mm256_storeu_pd(P->VY + k, v); _mm256_storeu_pd(P->VZ + k, w);
+    return 1;
+}
+#endif
+
 /* particle k's sampled moments at the middle of its flight, unless it met a wall
    (those were tallied by the wall routine: list wk[wb] of the block, cursor *c) */
 static COUETTE_DSMC__HOT_INLINE void couette_dsmc__sample_mid(couette_dsmc__pass_ctx *P, long k, int wb, int *c)
@@ -1125,6 +1209,17 @@ static COUETTE_DSMC__HOT_INLINE void couette_dsmc__pass_body(couette_dsmc *s, in
         long k = b;
         P.wb = (int)((b / COUETTE_DSMC__BLOCK) & 1);
         P.wn[P.wb] = 0;
+#if COUETTE_DSMC__WIDE
+        for (; k + COUETTE_DSMC__WIDE <= e; k += COUETTE_DSMC__WIDE)
+            if (!couette_dsmc__move_wide(&P, k)) {
+                long j;
+                for (j = k; j < k + COUETTE_DSMC__WIDE; j += 2)
+                    if (!couette_dsmc__move_two(&P, j)) {
+                        couette_dsmc__move_one(&P, j, sampling);
+                        couette_dsmc__move_one(&P, j + 1, sampling);
+                    }
+            }
+#endif
 #if COUETTE_DSMC__SSE2
         for (; k + 1 < e; k += 2)
             if (!couette_dsmc__move_two(&P, k)) {

@@ -30,7 +30,13 @@ static void same(const char *name, const couette_dsmc_config *c)
 int main(void)
 {
     couette_dsmc_config c;
-    printf("   particle loop: %s\n", COUETTE_DSMC__SSE2 ? "SSE2 pairs vs scalar" :
+#if COUETTE_DSMC__WIDE == 4 && (defined(__GNUC__) || defined(__clang__))
+    if (!__builtin_cpu_supports("avx2")) {
+        printf("   skipped: built for AVX2, which this CPU lacks\n0 passed, 0 failed\n");
+        return 0;
+    }
+#endif
+    printf("   particle loop: %s\n", COUETTE_DSMC__WIDE == 8 ? "AVX-512 (8 lanes) and SSE2 pairs vs scalar" : COUETTE_DSMC__WIDE == 4 ? "AVX2 (4 lanes) and SSE2 pairs vs scalar" : COUETTE_DSMC__SSE2 ? "SSE2 pairs vs scalar" :
            "scalar in both (this build has no SSE2 path: the comparison is trivial)");
     couette_dsmc_config_default(&c);
     c.N2 = 3001; c.N1 = 2999; c.t_transient = 1.5; c.t_average = 1.5; c.batches = 2;
