@@ -1,5 +1,6 @@
-# couette: make | make test | make bench | make demo | make figures    (see README.md)
+# couette: make | make test | make mpi | make bench | make demo | make figures    (see README.md)
 CC      ?= cc
+MPICC   ?= mpicc
 CFLAGS  ?= -O2
 CXX     ?= g++
 CLANGXX ?= clang++
@@ -13,7 +14,7 @@ HDR     := couette.h
 DHDR    := couette_dsmc.h
 TESTHDR := tests/reference_data.h tests/ns_data.h tests/check.h
 
-.PHONY: all test bench demo figures accuracy tables reference clean
+.PHONY: all test mpi bench demo figures accuracy tables reference clean
 
 all: $(B)/coefficients $(B)/couette-sim
 
@@ -23,8 +24,16 @@ $(B):
 $(B)/coefficients: examples/coefficients.c $(HDR) | $(B)
 	$(CC) $(CFLAGS) -std=c99 $(WARN) -o $@ $< $(LDLIBS)
 
+# the replicas run on POSIX threads (the libraries themselves are single-threaded)
 $(B)/couette-sim: examples/simulate.c $(HDR) $(DHDR) | $(B)
-	$(CC) $(CFLAGS) -std=c99 $(WARN) -o $@ $< $(LDLIBS)
+	$(CC) $(CFLAGS) -std=c99 $(WARN) -pthread -o $@ $< $(LDLIBS)
+
+# the same program over MPI ranks (replicas and sweeps; Open MPI or MPICH)
+mpi: $(B)/couette-sim-mpi
+$(B)/couette-sim-mpi: examples/simulate.c $(HDR) $(DHDR) | $(B)
+	@command -v $(MPICC) >/dev/null 2>&1 || { echo "make: $(MPICC) not found; build/couette-sim-mpi needs MPI" \
+	    "(Debian/Ubuntu: apt-get install openmpi-bin libopenmpi-dev)" >&2; exit 1; }
+	$(MPICC) $(CFLAGS) -std=c99 $(WARN) -DCOUETTE_SIM_MPI -pthread -o $@ $< $(LDLIBS)
 
 # ---- tests: C99 and C11 with warnings as errors, ASan+UBSan, link tests ----
 TESTS := $(B)/test_c99 $(B)/test_c11 $(B)/test_sanitize $(B)/test_solver $(B)/test_solver_sanitize_quick \

@@ -35,7 +35,7 @@ RUN="--N2 20000 --N1 20000 --t-transient 4 --t-average 12 --batches 4 --seed 11 
 # the uninterrupted run
 $SIM $RUN --profiles "$T/prof.tsv" >"$T/a.tsv" 2>"$T/a.err"; rc=$?
 check "[ $rc -eq 0 ]" "plain run failed ($rc): $(cat "$T/a.err")"
-check "[ \"\$(head -n 1 '$T/a.tsv')\" = \"\$(printf 'quantity\tdsmc\tstderr\ttheory')\" ]" "summary header"
+check "[ \"\$(head -n 1 '$T/a.tsv')\" = \"\$(printf 'quantity\tdsmc\tstderr\ttheory\terr_ok')\" ]" "summary header"
 for q in a gamma chi n1_n2 u1_minus_u2 eta1 N1 M1 lambda1 phi1 eta; do
     check "grep -q \"^$q	\" '$T/a.tsv'" "summary row $q"
 done
