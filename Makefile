@@ -40,7 +40,7 @@ TESTS := $(B)/test_c99 $(B)/test_c11 $(B)/test_sanitize $(B)/test_solver $(B)/te
          $(B)/test_link $(B)/test_static \
          $(B)/test_simd $(B)/test_cpp11 $(B)/test_cpp11_clang $(B)/test_cpp17_clang \
          $(B)/test_dsmc $(B)/test_dsmc_c11_quick $(B)/test_dsmc_sanitize_quick \
-         $(B)/fuzz_checkpoint tests/test_cli.sh
+         $(B)/fuzz_checkpoint $(B)/fuzz_points tests/test_cli.sh tests/test_scale.sh
 
 $(B)/test_c99: tests/test_couette.c $(HDR) $(TESTHDR) | $(B)
 	$(CC) $(CFLAGS) -std=c99 $(WARN) -o $@ $< $(LDLIBS)
@@ -96,12 +96,16 @@ $(B)/test_dsmc_sanitize: tests/test_dsmc.c tests/check.h $(HDR) $(DHDR) | $(B)
 # hostile checkpoints: targeted and random corruptions must be refused, never crash
 $(B)/fuzz_checkpoint: tests/fuzz_checkpoint.c tests/check.h $(DHDR) | $(B)
 	$(CC) $(SAN) -std=c99 $(WARN) -o $@ $< $(LDLIBS)
+# hostile points files: the --sweep line parser (examples/simulate.c without its main)
+$(B)/fuzz_points: tests/fuzz_points.c examples/simulate.c $(HDR) $(DHDR) | $(B)
+	$(CC) $(SAN) -fsanitize=float-cast-overflow -std=c99 $(WARN) -pthread -o $@ $< $(LDLIBS)
 $(B)/test_dsmc_c11_quick: $(B)/test_dsmc_c11
 	printf '#!/bin/sh\nexec %s quick\n' "$$(pwd)/$<" > $@ && chmod +x $@
 $(B)/test_dsmc_sanitize_quick: $(B)/test_dsmc_sanitize
 	printf '#!/bin/sh\nexec %s quick\n' "$$(pwd)/$<" > $@ && chmod +x $@
 
-test: $(B)/cpp_syntax.ok $(TESTS) $(B)/couette-sim
+# tests/test_scale.sh runs the MPI build too: make test needs mpicc (CI installs it)
+test: $(B)/cpp_syntax.ok $(TESTS) $(B)/couette-sim $(B)/couette-sim-mpi
 	@sh tests/run_all.sh $(TESTS)
 
 # ---- the paper's figures (gnuplot-nox; FIGURES_QUICK=1 for the few-minute version) ----
