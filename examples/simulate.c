@@ -132,6 +132,8 @@ static void usage(FILE *f)
         "                       TAG.tsv are skipped, those with a TAG.ckpt resume from it.\n"
         "                       Points are handed out dynamically, the costliest first%s\n"
         "  --out DIR            the sweep's directory (created if missing)\n"
+        "  --dry-run            check POINTS and list its points in hand-out order with their\n"
+        "                       cost (particle-steps) and state in DIR; run nothing\n"
         "\n"
         "Prints on stdout a TSV summary: quantity, dsmc, stderr (a jackknife: over the\n"
         "replicas, or over blocks of batches of a single run), theory (always the kinetic\n"
@@ -328,7 +330,7 @@ typedef struct {
     long macro;
     snapshot snap[MAX_SNAPSHOTS];
     int nsnap, quiet, help, system_flags, layers_set, alpha12_set, every_set;
-    int replicas, replicas_set, threads, run_flags;
+    int replicas, replicas_set, threads, run_flags, dry_run;
     char name[NAME_LEN + 1];        /* --name (points files) */
 } options;
 
@@ -418,6 +420,11 @@ static int parse_options(int argc, char **argv, int from, options *o, char *msg,
             return 0;
         }
         if (!strcmp(f, "--quiet")) { o->quiet = 1; continue; }
+        if (!strcmp(f, "--dry-run")) {
+            if (from == FROM_POINTS) return failf(msg, len, "--dry-run is not allowed in a points file");
+            o->dry_run = 1;
+            continue;
+        }
         if (!strcmp(f, "--start-sheared")) { o->c.start_sheared = 1; ++o->system_flags; ++o->run_flags; continue; }
         if (strncmp(f, "--", 2) != 0) return failf(msg, len, "unexpected argument '%s' (see --help)", shown(f, b, sizeof b));
         if (!is_one_of(f, with_value)) return failf(msg, len, "unknown option '%s' (see --help)", shown(f, b, sizeof b));
@@ -516,11 +523,13 @@ static int options_finish(options *o, int from, char *msg, size_t len)
         o->c.layers = m < 10 ? 10 : (m > 1e6 ? 1000000 : (int)(m + 0.5));
     }
     if (o->sweep) {
-        if (o->run_flags) return failf(msg, len, "--sweep takes only --out, --threads, --checkpoint-every and --quiet");
+        if (o->run_flags)
+            return failf(msg, len, "--sweep takes only --out, --threads, --checkpoint-every, --quiet and --dry-run");
         if (!o->out) return failf(msg, len, "--sweep needs --out DIR");
         return 0;
     }
     if (o->out) return failf(msg, len, "--out is for --sweep");
+    if (o->dry_run) return failf(msg, len, "--dry-run is for --sweep");
     if (o->resume) return 0;
     if (couette_dsmc_config_check(&o->c, cm, sizeof cm) != COUETTE_DSMC_OK) return failf(msg, len, "%s", cm);
     if (o->c.batches < 2) return failf(msg, len, "--batches must be >= 2 for error bars");
@@ -1845,6 +1854,33 @@ static int sweep_client(const sweep *sw, int rank)
 }
 #endif
 
+/* --dry-run: the points in hand-out order, their cost and what a run would do */
+static void sweep_list(const point *pts, int n, const char *dir)
+{
+    order_ref *order = malloc(sizeof *order * (size_t)n);
+    sweep sw;
+    double total = 0;
+    int k;
+    if (!order) return;
+    memset(&sw, 0, sizeof sw);
+    sw.pts = pts;
+    sw.n = n;
+    sw.dir = dir;
+    for (k = 0; k < n; ++k) { order[k].cost = point_cost(&pts[k]); order[k].k = k; total += order[k].cost; }
+    qsort(order, (size_t)n, sizeof *order, order_cmp);
+    printf("name\tline\treplicas\tparticle_steps\tstate\n");
+    for (k = 0; k < n; ++k) {
+        const point *p = &pts[order[k].k];
+        char *tsv = point_file(&sw, order[k].k, ".tsv"), *ck = point_file(&sw, order[k].k, ".ckpt");
+        const char *state = tsv && file_exists(tsv) ? "done" : (ck && file_exists(ck) ? "resume" : "new");
+        printf("%s\t%d\t%d\t%.4g\t%s\n", p->o.name, p->line, p->o.replicas, order[k].cost, state);
+        free(tsv);
+        free(ck);
+    }
+    printf("# %d points, %.4g particle-steps in all\n", n, total);
+    free(order);
+}
+
 /* mkdir -p */
 static int make_dirs(const char *dir)
 {
@@ -1895,6 +1931,11 @@ static int run_sweep(const options *o, int rank, int nranks)
     if (st) {
         if (rank == 0) say(stderr, "%s", msg);
         return 2;
+    }
+    if (o->dry_run) {
+        if (rank == 0) sweep_list(pts, np, o->out);
+        free(pts);
+        return 0;
     }
     if (rank == 0 && !make_dirs(o->out)) { say(stderr, "cannot create '%s': %s", o->out, strerror(errno)); st = 2; }
     if ((st = bcast_int(st, nranks)) != 0) { free(pts); return st; }

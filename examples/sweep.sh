@@ -9,6 +9,13 @@
 # collected into
 # examples/figures/dsmc_points.tsv.
 #
+# One machine only: a lock holds the pid of its sweep, and a pid means nothing on
+# another host, so two hosts sharing the directory would take over each other's live
+# locks. On a cluster run the same points with the MPI sweep instead
+# (sh examples/points.sh > points.txt; mpirun ... build/couette-sim-mpi --sweep
+# points.txt --out examples/figures/runs, or sbatch examples/sweep.sbatch), then run
+# this script to collect (every point is skipped as done).
+#
 #   examples/sweep.sh              full size (about 3 core-hours)
 #   FIGURES_QUICK=1 examples/sweep.sh   small (a few minutes), into build/figures-quick/
 #   FIGURES_DIR=dir                output directory instead

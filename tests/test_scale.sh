@@ -152,5 +152,17 @@ cp "$T/sw/one.tsv" "$T/one.before"
 $SIM --sweep "$T/points" --out "$T/sw" >"$T/s3.out" 2>&1; rc=$?
 check "[ $rc -eq 0 ] && [ \$(grep -c '^point .* skipped' '$T/s3.out') -eq 3 ] && cmp -s '$T/one.before' '$T/sw/one.tsv'" "a finished sweep rerun: exit $rc, $(cat "$T/s3.out")"
 
+# examples/points.sh writes sweep.sh's runs: one quick point both ways, bitwise; the
+# full 72-point file passes the parser (--dry-run: checked and listed, nothing run)
+SWEEP_POINTS="1:0.5:3.25:10" FIGURES_QUICK=1 FIGURES_DIR="$T/fig" sh examples/sweep.sh >/dev/null 2>&1
+SWEEP_POINTS="1:0.5:3.25:10" FIGURES_QUICK=1 sh examples/points.sh >"$T/quick.points"
+$SIM --sweep "$T/quick.points" --out "$T/qs" --quiet >/dev/null 2>&1
+check "[ -s '$T/qs/a1_mu0.5_L3.25_U10.tsv' ] && cmp -s '$T/fig/runs/a1_mu0.5_L3.25_U10.tsv' '$T/qs/a1_mu0.5_L3.25_U10.tsv'" \
+      "points.sh and sweep.sh give different runs"
+sh examples/points.sh >"$T/p72"
+$SIM --sweep "$T/p72" --out "$T/none" --dry-run >"$T/dry" 2>"$T/err"; rc=$?
+check "[ $rc -eq 0 ] && grep -q '^# 72 points' '$T/dry' && [ \$(grep -c 'new\$' '$T/dry') -eq 72 ] && [ ! -e '$T/none' ]" \
+      "the 72-point file: exit $rc, $(cat "$T/err"; tail -1 "$T/dry")"
+
 echo "$pass passed, $fail failed"
 [ "$fail" -eq 0 ]
