@@ -921,9 +921,11 @@ static double *block_of(set *s, int i)
     return s->blocks + (size_t)(s->rank == 0 ? i : i / s->nranks) * s->nblock;
 }
 
-static void set_fail(set *s, int status)
+/* a failure (replica i, or -1: none in particular) stops the whole set */
+static void set_fail(set *s, int i, int status)
 {
     pthread_mutex_lock(&s->mu);
+    if (i >= 0) s->rep[i].state = REP_FAILED;
     if (!s->fail) s->fail = status;
     s->stop = 1;
     pthread_cond_broadcast(&s->cv);
@@ -1078,19 +1080,25 @@ static int set_validate(set *s)
     return st;
 }
 
-/* Rank 0, R >= 2 with --checkpoint: the manifest, before any step. Stale replica
-   files of an earlier set at the same place are removed first (when not resuming
-   from there), so that a resume never mixes two sets. */
+/* Rank 0, R >= 2 with --checkpoint: the manifest, before any step. An earlier set's
+   manifest and replica files at the same place are removed first (when not resuming
+   from there; the manifest before its replicas), so that a resume never mixes two
+   sets, wherever a kill falls. */
 static int write_manifest(set *s)
 {
     unsigned char m[MANIFEST_SIZE];
     int i;
-    if (!same_file(s->ckpt, s->resume))
+    if (!same_file(s->ckpt, s->resume)) {
+        if (remove(s->ckpt) != 0 && errno != ENOENT) {
+            say(s->log, "cannot replace '%s': %s", s->ckpt, strerror(errno));
+            return 0;
+        }
         for (i = 0; i < s->R; ++i) {
             char *p = rep_path(s->ckpt, i, s->R);
             if (p) remove(p);
             free(p);
         }
+    }
     manifest_encode(m, &s->c, s->R);
     return write_atomic(s->ckpt, m, sizeof m, s->log, "checkpoint ");
 }
@@ -1115,13 +1123,12 @@ static void run_replica(set *s, int i, void *mem)
         st = !buf || load_replica(s, i, path, buf, n, mem, &sim);
         free(buf);
         free(path);
-        if (st) { s->rep[i].state = REP_FAILED; set_fail(s, 1); return; }
+        if (st) { set_fail(s, i, 1); return; }
     } else {
         int st = couette_dsmc_init(mem, s->memsize, &rc, 0, 0, &sim);
         if (st != COUETTE_DSMC_OK) {
             say(s->log, "%s", couette_dsmc_strerror(st));
-            s->rep[i].state = REP_FAILED;
-            set_fail(s, 1);
+            set_fail(s, i, 1);
             return;
         }
     }
@@ -1132,8 +1139,7 @@ static void run_replica(set *s, int i, void *mem)
         if (!ck || !save_checkpoint(ck, sim, s->log)) {
             if (s->R == 1) say(s->log, "--checkpoint '%s' is not writable; nothing run", s->ckpt);
             free(ck);
-            s->rep[i].state = REP_FAILED;
-            set_fail(s, s->R == 1 ? 2 : 1);
+            set_fail(s, i, s->R == 1 ? 2 : 1);
             return;
         }
     }
@@ -1152,8 +1158,7 @@ static void run_replica(set *s, int i, void *mem)
                 if (!s->snap[si].done && s->snap[si].step == now) {
                     if (!write_snapshot(s->snap[si].path, sim, (int)s->macro, s->log)) {
                         free(ck);
-                        s->rep[i].state = REP_FAILED;
-                        set_fail(s, 1);
+                        set_fail(s, i, 1);
                         return;
                     }
                     s->snap[si].done = 1;
@@ -1196,7 +1201,7 @@ static void *worker_main(void *arg)
     void *mem = malloc(s->memsize);
     if (!mem) {
         say(s->log, "out of memory (%zu bytes)", s->memsize);
-        set_fail(s, 1);
+        set_fail(s, -1, 1);
     }
     while (mem) {
         int i = -1, k;
@@ -1431,7 +1436,7 @@ static int set_run(set *s)
             pthread_mutex_unlock(&s->mu);
         }
         pthread_sigmask(SIG_SETMASK, &old, 0);
-        if (n == 0) { say(s->log, "cannot start a thread"); set_fail(s, 1); }
+        if (n == 0) { say(s->log, "cannot start a thread"); set_fail(s, -1, 1); }
     }
     pthread_mutex_lock(&s->mu);
     while (s->workers > 0) {
@@ -1775,7 +1780,7 @@ static int sweep_dispatch(const sweep *sw, int nranks)
     pthread_t th;
     sigset_t sigs, old;
     tally t;
-    int k, next = 0, active = nranks, local = 1;
+    int k, next = 0, active = nranks, local = 1, created = 1;
     if (!order) { say(stderr, "out of memory"); return 1; }
     for (k = 0; k < sw->n; ++k) { order[k].cost = point_cost(&sw->pts[k]); order[k].k = k; }
     qsort(order, (size_t)sw->n, sizeof *order, order_cmp);
@@ -1789,7 +1794,11 @@ static int sweep_dispatch(const sweep *sw, int nranks)
     sigaddset(&sigs, SIGINT);
     sigaddset(&sigs, SIGTERM);
     pthread_sigmask(SIG_BLOCK, &sigs, &old);
-    if (pthread_create(&th, 0, local_main, &q) != 0) { local = 0; --active; say(stderr, "cannot start a thread"); }
+    if (pthread_create(&th, 0, local_main, &q) != 0) {
+        local = created = 0;
+        --active;
+        say(stderr, "cannot start a thread");
+    }
     pthread_sigmask(SIG_SETMASK, &old, 0);
     while (active > 0) {
         int busy = 0;
@@ -1825,7 +1834,7 @@ static int sweep_dispatch(const sweep *sw, int nranks)
         }
         if (!busy) msleep(20);
     }
-    if (q.sw && active == 0) pthread_join(th, 0);
+    if (created) pthread_join(th, 0);
     printf("sweep: %d points: %d done, %d skipped, %d failed, %d interrupted, %d not run\n", sw->n, t.done, t.skipped,
            t.failed, t.stopped, sw->n - t.done - t.skipped - t.failed - t.stopped);
     fflush(stdout);
