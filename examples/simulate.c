@@ -103,6 +103,10 @@ static void usage(FILE *f)
         "                       replica's state at a time [the online cores (under MPI: of\n"
         "                       the node, divided among its ranks), at most R]. The output\n"
         "                       does not depend on T (nor on the number of MPI ranks)\n"
+#ifdef COUETTE_SIM_MPI
+        "                       (Open MPI binds the ranks of a job of 1 or 2 ranks to one\n"
+        "                       core each: give mpirun --bind-to none for T > 1)\n"
+#endif
         "measurement and output:\n"
         "  --bulk F             bulk = central fraction F of the channel [0.5]\n"
         "  --profiles FILE      write the time-averaged profiles (TSV) to FILE (pooled over\n"
