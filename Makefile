@@ -96,6 +96,9 @@ $(B)/test_dsmc_sanitize: tests/test_dsmc.c tests/check.h $(HDR) $(DHDR) | $(B)
 # hostile checkpoints: targeted and random corruptions must be refused, never crash
 $(B)/fuzz_checkpoint: tests/fuzz_checkpoint.c tests/check.h $(DHDR) | $(B)
 	$(CC) $(SAN) -std=c99 $(WARN) -o $@ $< $(LDLIBS)
+# the threads of couette-sim under ThreadSanitizer (tests/test_scale.sh runs a set and a sweep)
+$(B)/couette-sim-tsan: examples/simulate.c $(HDR) $(DHDR) | $(B)
+	$(CC) -O1 -g -fsanitize=thread -std=c99 $(WARN) -pthread -o $@ $< $(LDLIBS)
 # hostile points files: the --sweep line parser (examples/simulate.c without its main)
 $(B)/fuzz_points: tests/fuzz_points.c examples/simulate.c $(HDR) $(DHDR) | $(B)
 	$(CC) $(SAN) -fsanitize=float-cast-overflow -std=c99 $(WARN) -pthread -o $@ $< $(LDLIBS)
@@ -105,7 +108,7 @@ $(B)/test_dsmc_sanitize_quick: $(B)/test_dsmc_sanitize
 	printf '#!/bin/sh\nexec %s quick\n' "$$(pwd)/$<" > $@ && chmod +x $@
 
 # tests/test_scale.sh runs the MPI build too: make test needs mpicc (CI installs it)
-test: $(B)/cpp_syntax.ok $(TESTS) $(B)/couette-sim $(B)/couette-sim-mpi
+test: $(B)/cpp_syntax.ok $(TESTS) $(B)/couette-sim $(B)/couette-sim-mpi $(B)/couette-sim-tsan
 	@sh tests/run_all.sh $(TESTS)
 
 # ---- the paper's figures (gnuplot-nox; FIGURES_QUICK=1 for the few-minute version) ----

@@ -9,6 +9,7 @@
 # Run from the repository root after make test's build. Closes with "N passed, N failed".
 SIM=${SIM:-build/couette-sim}
 SIMMPI=${SIMMPI:-build/couette-sim-mpi}
+SIMTSAN=${SIMTSAN:-build/couette-sim-tsan}
 T=$(mktemp -d "${TMPDIR:-/tmp}/couette-scale.XXXXXX")
 trap 'rm -rf "$T"' EXIT
 pass=0; fail=0
@@ -46,6 +47,28 @@ $SIM $RUN >"$T/plain.tsv" 2>/dev/null
 $SIM $RUN --replicas 1 --threads 4 >"$T/one.tsv" 2>/dev/null
 check "cmp -s '$T/plain.tsv' '$T/one.tsv'" "--replicas 1 differs from the plain run"
 check "! cmp -s '$T/plain.tsv' '$T/r1.tsv'" "3 replicas print what one prints"
+
+# ---- the same under ThreadSanitizer: a set with progress and checkpoints, a sweep
+# (dispatcher, local worker, replica threads), interrupted and rerun: no report ----
+if [ -x "$SIMTSAN" ]; then
+    TINY="--N2 2000 --N1 2000 --t-transient 0.5 --t-average 1.5 --batches 2 --seed 3"
+    $SIM $TINY --replicas 3 --threads 1 --quiet >"$T/tiny.tsv" 2>/dev/null
+    TSAN_OPTIONS="halt_on_error=1" $SIMTSAN $TINY --replicas 3 --threads 3 --checkpoint "$T/tck" \
+        --checkpoint-every 0.05 >"$T/tsan.tsv" 2>"$T/tsan.err"; rc=$?
+    check "[ $rc -eq 0 ] && ! grep -q ThreadSanitizer '$T/tsan.err' && cmp -s '$T/tiny.tsv' '$T/tsan.tsv'" \
+          "ThreadSanitizer, a set: exit $rc, $(grep -m 3 -e ThreadSanitizer -e 'Location\|Previous' "$T/tsan.err")"
+    printf '%s --replicas 2\n%s --seed 4\n%s --seed 5 --replicas 3\n' "$TINY" "$TINY" "$TINY" >"$T/tpoints"
+    TSAN_OPTIONS="halt_on_error=1" $SIMTSAN --sweep "$T/tpoints" --out "$T/tsw" --threads 2 >"$T/tsan.out" 2>"$T/tsan.err" &
+    pid=$!
+    sleep 1
+    kill -INT $pid 2>/dev/null
+    wait $pid
+    TSAN_OPTIONS="halt_on_error=1" $SIMTSAN --sweep "$T/tpoints" --out "$T/tsw" --threads 2 >>"$T/tsan.out" 2>>"$T/tsan.err"; rc=$?
+    check "[ $rc -eq 0 ] && ! grep -q ThreadSanitizer '$T/tsan.err' && grep -q '^sweep: 3 points' '$T/tsan.out'" \
+          "ThreadSanitizer, a sweep: exit $rc, $(grep -m 3 -e ThreadSanitizer -e 'Location\|Previous' "$T/tsan.err")"
+else
+    bad "$SIMTSAN missing (make $SIMTSAN)"
+fi
 
 # ---- MPI: 2 ranks (threads by default), 3 ranks of one thread, bitwise the threaded set ----
 if [ -n "$MPIRUN" ]; then
