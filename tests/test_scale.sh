@@ -81,7 +81,7 @@ if [ -n "$MPIRUN" ]; then
 fi
 
 # ---- a set killed without warning, resumed: the uninterrupted output ----
-LONG="--N2 20000 --N1 20000 --t-transient 2 --t-average 10 --batches 4 --seed 7 --quiet --replicas 3"
+LONG="--N2 20000 --N1 20000 --t-transient 2 --t-average 20 --batches 4 --seed 7 --quiet --replicas 3"
 $SIM $LONG --threads 2 >"$T/long.tsv" 2>"$T/err"
 $SIM $LONG --threads 2 --checkpoint "$T/ck" --checkpoint-every 0.2 >/dev/null 2>&1 &
 pid=$!
