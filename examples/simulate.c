@@ -255,6 +255,12 @@ static int file_exists(const char *path)
     return stat(path, &st) == 0;
 }
 
+static int file_nonempty(const char *path)
+{
+    struct stat st;
+    return stat(path, &st) == 0 && st.st_size > 0;
+}
+
 static int same_file(const char *a, const char *b)
 {
     struct stat x, y;
@@ -1638,7 +1644,7 @@ static void run_point(const sweep *sw, int k, int rank, result *r)
     r->rank = rank;
     r->status = 1;
     if (!tsv || !ck || !lg) { snprintf(r->text, sizeof r->text, "out of memory"); goto out; }
-    if (file_exists(tsv)) { r->status = 3; goto out; }
+    if (file_nonempty(tsv)) { r->status = 3; goto out; }
     if (stop_requested()) { r->status = 130; goto out; }
     if (!(log = fopen(lg, "a"))) { snprintf(r->text, sizeof r->text, "cannot open '%s': %s", lg, strerror(errno)); goto out; }
     if (!(out = open_memstream(&text, &size))) { snprintf(r->text, sizeof r->text, "out of memory"); goto out; }
@@ -1762,7 +1768,7 @@ static int next_point(const sweep *sw, const order_ref *order, int *next, tally 
     while (*next < sw->n && !t->stopping) {
         int k = order[(*next)++].k;
         char *tsv = point_file(sw, k, ".tsv");
-        int have = tsv && file_exists(tsv);
+        int have = tsv && file_nonempty(tsv);
         free(tsv);
         if (have) {
             result r;
@@ -1885,7 +1891,7 @@ static void sweep_list(const point *pts, int n, const char *dir)
     for (k = 0; k < n; ++k) {
         const point *p = &pts[order[k].k];
         char *tsv = point_file(&sw, order[k].k, ".tsv"), *ck = point_file(&sw, order[k].k, ".ckpt");
-        const char *state = tsv && file_exists(tsv) ? "done" : (ck && file_exists(ck) ? "resume" : "new");
+        const char *state = tsv && file_nonempty(tsv) ? "done" : (ck && file_exists(ck) ? "resume" : "new");
         printf("%s\t%d\t%d\t%.4g\t%s\n", p->o.name, p->line, p->o.replicas, order[k].cost, state);
         free(tsv);
         free(ck);
