@@ -1,5 +1,6 @@
-# couette: make | make test | make bench | make demo | make figures    (see README.md)
+# couette: make | make test | make mpi | make bench | make demo | make figures    (see README.md)
 CC      ?= cc
+MPICC   ?= mpicc
 CFLAGS  ?= -O2
 CXX     ?= g++
 CLANGXX ?= clang++
@@ -17,7 +18,7 @@ HDR     := couette.h
 DHDR    := couette_dsmc.h
 TESTHDR := tests/reference_data.h tests/ns_data.h tests/check.h
 
-.PHONY: all test bench demo figures accuracy tables reference clean
+.PHONY: all test mpi bench demo figures accuracy tables reference clean
 
 all: $(B)/coefficients $(B)/couette-sim
 
@@ -27,15 +28,23 @@ $(B):
 $(B)/coefficients: examples/coefficients.c $(HDR) | $(B)
 	$(CC) $(CFLAGS) -std=c99 $(WARN) -o $@ $< $(LDLIBS)
 
+# the replicas run on POSIX threads (the libraries themselves are single-threaded)
 $(B)/couette-sim: examples/simulate.c $(HDR) $(DHDR) | $(B)
-	$(CC) $(CFLAGS) $(NATIVE) -std=c99 $(WARN) -o $@ $< $(LDLIBS)
+	$(CC) $(CFLAGS) $(NATIVE) -std=c99 $(WARN) -pthread -o $@ $< $(LDLIBS)
+
+# the same program over MPI ranks (replicas and sweeps; Open MPI or MPICH)
+mpi: $(B)/couette-sim-mpi
+$(B)/couette-sim-mpi: examples/simulate.c $(HDR) $(DHDR) | $(B)
+	@command -v $(MPICC) >/dev/null 2>&1 || { echo "make: $(MPICC) not found; build/couette-sim-mpi needs MPI" \
+	    "(Debian/Ubuntu: apt-get install openmpi-bin libopenmpi-dev)" >&2; exit 1; }
+	$(MPICC) $(CFLAGS) $(NATIVE) -std=c99 $(WARN) -DCOUETTE_SIM_MPI -pthread -o $@ $< $(LDLIBS)
 
 # ---- tests: C99 and C11 with warnings as errors, ASan+UBSan, link tests ----
 TESTS := $(B)/test_c99 $(B)/test_c11 $(B)/test_sanitize $(B)/test_solver $(B)/test_solver_sanitize_quick \
          $(B)/test_link $(B)/test_static \
          $(B)/test_simd $(B)/test_simd_native $(B)/test_simd_avx2 $(B)/test_cpp11 $(B)/test_cpp11_clang $(B)/test_cpp17_clang \
          $(B)/test_dsmc $(B)/test_dsmc_c11_quick $(B)/test_dsmc_sanitize_quick \
-         $(B)/fuzz_checkpoint tests/test_cli.sh
+         $(B)/fuzz_checkpoint $(B)/fuzz_points tests/test_cli.sh tests/test_scale.sh
 
 $(B)/test_c99: tests/test_couette.c $(HDR) $(TESTHDR) | $(B)
 	$(CC) $(CFLAGS) -std=c99 $(WARN) -o $@ $< $(LDLIBS)
@@ -96,12 +105,19 @@ $(B)/test_dsmc_sanitize: tests/test_dsmc.c tests/check.h $(HDR) $(DHDR) | $(B)
 # hostile checkpoints: targeted and random corruptions must be refused, never crash
 $(B)/fuzz_checkpoint: tests/fuzz_checkpoint.c tests/check.h $(DHDR) | $(B)
 	$(CC) $(SAN) -std=c99 $(WARN) -o $@ $< $(LDLIBS)
+# the threads of couette-sim under ThreadSanitizer (tests/test_scale.sh runs a set and a sweep)
+$(B)/couette-sim-tsan: examples/simulate.c $(HDR) $(DHDR) | $(B)
+	$(CC) -O1 -g -fsanitize=thread -std=c99 $(WARN) -pthread -o $@ $< $(LDLIBS)
+# hostile points files: the --sweep line parser (examples/simulate.c without its main)
+$(B)/fuzz_points: tests/fuzz_points.c examples/simulate.c $(HDR) $(DHDR) | $(B)
+	$(CC) $(SAN) -fsanitize=float-cast-overflow -std=c99 $(WARN) -pthread -o $@ $< $(LDLIBS)
 $(B)/test_dsmc_c11_quick: $(B)/test_dsmc_c11
 	printf '#!/bin/sh\nexec %s quick\n' "$$(pwd)/$<" > $@ && chmod +x $@
 $(B)/test_dsmc_sanitize_quick: $(B)/test_dsmc_sanitize
 	printf '#!/bin/sh\nexec %s quick\n' "$$(pwd)/$<" > $@ && chmod +x $@
 
-test: $(B)/cpp_syntax.ok $(TESTS) $(B)/couette-sim
+# tests/test_scale.sh runs the MPI build too: make test needs mpicc (CI installs it)
+test: $(B)/cpp_syntax.ok $(TESTS) $(B)/couette-sim $(B)/couette-sim-mpi $(B)/couette-sim-tsan
 	@sh tests/run_all.sh $(TESTS)
 
 # ---- the paper's figures (gnuplot-nox; FIGURES_QUICK=1 for the few-minute version) ----
