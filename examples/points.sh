@@ -57,5 +57,5 @@ list | while read -r alpha mu L U; do
         rep=" --replicas $R"
     fi
     echo "--alpha22 $alpha --mu $mu --omega 1 --L $L --U $U --N2 $1 --N1 $1 --layers $2 --t-transient $3" \
-         "--t-average $avg --batches 10 --seed ${SWEEP_SEED:-1}${rep} ${SWEEP_EXTRA:-} --name a${alpha}_mu${mu}_L${L}_U${U}"
+         "--t-average $avg --batches 64 --seed ${SWEEP_SEED:-1}${rep} ${SWEEP_EXTRA:-} --name a${alpha}_mu${mu}_L${L}_U${U}"
 done

@@ -1539,6 +1539,7 @@ static int run_system(const options *o, int rank, int nranks, FILE *log, FILE *o
     set s;
     couette_dsmc_config c;
     int st = 0, R = 1;
+    memset(&c, 0, sizeof c);      /* ranks > 0 fill it from rank 0's (gcc cannot see that) */
     if (rank == 0) st = resolve(o, &c, &R, log, want);
     if ((st = bcast_int(st, nranks)) != 0) return st;
 #ifdef COUETTE_SIM_MPI

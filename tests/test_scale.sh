@@ -16,6 +16,11 @@ pass=0; fail=0
 ok()  { pass=$((pass + 1)); }
 bad() { fail=$((fail + 1)); echo "FAIL [scale] $*"; }
 check() { if eval "$1"; then ok; else bad "$2"; fi; }
+# Signals are sent on progress, not after a fixed sleep, so that they fall mid-way on
+# a machine of any speed and load: wait_until COND polls (every 0.05 s, at most 60 s);
+# cpu_ticks PID is the CPU time the process has used (all threads, 1/100 s).
+wait_until() { n=0; while ! eval "$1"; do sleep 0.05; n=$((n + 1)); [ "$n" -lt 1200 ] || return 1; done; }
+cpu_ticks() { awk '{ print $14 + $15 }' "/proc/$1/stat" 2>/dev/null || echo 0; }
 
 # the MPI build is required (CI installs Open MPI): its absence is a failure, loudly
 MPIRUN=""
@@ -85,7 +90,7 @@ LONG="--N2 20000 --N1 20000 --t-transient 2 --t-average 20 --batches 4 --seed 7 
 $SIM $LONG --threads 2 >"$T/long.tsv" 2>"$T/err"
 $SIM $LONG --threads 2 --checkpoint "$T/ck" --checkpoint-every 0.2 >/dev/null 2>&1 &
 pid=$!
-sleep 1.2
+wait_until "[ -s '$T/ck.0' ] && [ \$(cpu_ticks $pid) -ge 30 ] || ! kill -0 $pid 2>/dev/null"
 kill -KILL $pid 2>/dev/null
 wait $pid 2>/dev/null; rc=$?
 check "[ $rc -eq 137 ]" "the set ended before SIGKILL (exit $rc): too fast to test"
@@ -96,7 +101,7 @@ check "[ $rc -eq 0 ] && cmp -s '$T/long.tsv' '$T/k.tsv'" "resumed after SIGKILL 
 # interrupted by SIGINT with 2 threads, resumed by 3 ranks (or 1 thread): the same again
 $SIM $LONG --threads 2 --checkpoint "$T/ci" --checkpoint-every 100 >"$T/out" 2>"$T/err" &
 pid=$!
-sleep 1.2
+wait_until "[ \$(cpu_ticks $pid) -ge 30 ] || ! kill -0 $pid 2>/dev/null"
 kill -INT $pid 2>/dev/null
 wait $pid; rc=$?
 check "[ $rc -eq 130 ] && grep -q 'continue with --resume' '$T/err' && [ ! -s '$T/out' ]" "SIGINT: exit $rc (130 expected), $(cat "$T/err")"
@@ -150,8 +155,9 @@ printf '# three points\n%s --name one\n\n%s --name two.L4   # a comment\n%s\n' "
 if [ -n "$MPIRUN" ]; then
     $MPIRUN -n 2 $SIMMPI --sweep "$T/points" --out "$T/sw" --threads 1 --checkpoint-every 0.2 >"$T/s1.out" 2>"$T/s1.err" &
     pid=$!
-    sleep 1.5
-    victim=$(pgrep -f "^$SIMMPI --sweep $T/points" | tail -n 1)
+    # a rank is killed once a point has written its checkpoint
+    victim=""
+    wait_until "ls '$T/sw/' 2>/dev/null | grep -q 'ckpt' && victim=\$(pgrep -f '^$SIMMPI --sweep $T/points' | tail -n 1) && [ -n \"\$victim\" ] || ! kill -0 $pid 2>/dev/null"
     [ -n "$victim" ] && kill -KILL "$victim"
     wait $pid; rc=$?
     check "[ -n '$victim' ] && [ $rc -ne 0 ]" "the sweep was not killed mid-way (exit $rc, victim '$victim')"
