@@ -18,7 +18,7 @@ HDR     := couette.h
 DHDR    := couette_dsmc.h
 TESTHDR := tests/reference_data.h tests/ns_data.h tests/check.h
 
-.PHONY: all test mpi bench demo figures accuracy tables reference clean
+.PHONY: all test mpi bench bench-versions demo figures accuracy tables reference clean
 
 all: $(B)/coefficients $(B)/couette-sim
 
@@ -130,6 +130,9 @@ $(B)/bench: tests/bench.c tests/bench_baseline.h $(HDR) $(DHDR) | $(B)
 	$(CC) -O3 $(NATIVE) -std=c99 -Wall -Wextra -o $@ $< $(LDLIBS)
 bench: $(B)/bench
 	@$(B)/bench
+# the kinetic stepper against another commit's (REV, default the first-order stepper)
+bench-versions:
+	@sh tests/bench_versions.sh $(REV)
 
 $(B)/accuracy: tests/accuracy.c $(HDR) $(TESTHDR) | $(B)
 	$(CC) -O2 -std=c99 $(WARN) -o $@ $< $(LDLIBS)

@@ -45,7 +45,7 @@ awk -F '\t' '
             printf "%s\t%.6g\t%.3g\t%.3g\t%s", q, m, sd, me, (me > 0 ? sprintf("%.2f", sd / me) : "-")
             if (nr[q] == n[q]) {
                 rm = r1[q] / nr[q]; rv = (r2[q] - nr[q] * rm * rm) / (nr[q] - 1)
-                printf "\t%+.4f\t%.4f\n", rm, (rv > 0 ? sqrt(rv / nr[q]) : 0)
+                printf "\t%+.5f\t%.5f\n", rm, (rv > 0 ? sqrt(rv / nr[q]) : 0)
             } else printf "\t-\t-\n"
         }
     }' $files >"$DIR/$tag.tsv"

@@ -1,0 +1,49 @@
+/* One figure of the kinetic-model stepper, for tests/bench_versions.sh: ns per
+   particle-step of the Fig. 3 system (L = 3.25, 163 layers, dt = 0.003) at N
+   particles (argv[1], default 4e5), best of 5. Built against whichever couette_dsmc.h
+   the include path finds first, so that two versions of the header can be timed side
+   by side on the same machine. */
+#define _POSIX_C_SOURCE 199309L
+#define COUETTE_IMPLEMENTATION
+#include "couette.h"
+#define COUETTE_DSMC_IMPLEMENTATION
+#include "couette_dsmc.h"
+#include <stdio.h>
+#include <stdlib.h>
+#include <time.h>
+
+static double now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+int main(int argc, char **argv)
+{
+    long N = argc > 1 ? atol(argv[1]) : 400000, steps;
+    couette_dsmc_config c;
+    couette_dsmc *sim;
+    size_t bytes;
+    void *mem;
+    double best = 1e300;
+    int r;
+    if (N < 1000) return 2;
+    steps = (long)(2e8 / N);
+    couette_dsmc_config_default(&c);
+    c.N2 = N / 2; c.N1 = N - N / 2;
+    c.t_transient = 1e6; c.t_average = 1; c.batches = 2;
+    bytes = couette_dsmc_memory_size(&c);
+    mem = malloc(bytes);
+    if (!mem || couette_dsmc_init(mem, bytes, &c, 0, 0, &sim) != COUETTE_DSMC_OK) return 1;
+    couette_dsmc_advance(sim, 50);                       /* leave the initial state */
+    for (r = 0; r < 5; ++r) {
+        double t = now();
+        couette_dsmc_advance(sim, steps);
+        t = now() - t;
+        if (t < best) best = t;
+    }
+    printf("%.3f\n", 1e9 * best / ((double)steps * N));
+    free(mem);
+    return 0;
+}
