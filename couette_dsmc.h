@@ -57,9 +57,12 @@
      * free flight y -> y + v_y dt; a particle that reaches a wall is re-emitted by
        Maxwell's diffuse law at T_w with the wall velocity +-U/2 (normal component
        from the Rayleigh law) and flies the rest of the step.
-   The three are applied one after the other (a first-order splitting): the shear
-   viscosity carries an O(nu dt) error, about +0.4 % at dt = 3e-3 (measured: it
-   vanishes at dt = 1.5e-3; README, sweep notes).
+   The three are applied one after the other, and the moments are sampled at the
+   middle of each flight: those are the states of the symmetric (Strang) splitting,
+   with an O(dt^2) error (sampled at the end of the flight they carried an O(nu dt)
+   one, +0.4 % in the viscosity at dt = 3e-3; see couette_dsmc__pass). The
+   noise of the relaxations in each layer's momentum and energy is paid back in the
+   next step (see couette_dsmc__correct).
    The steady state is reached from total equilibrium at T_w (or, optionally, from
    equilibrium plus a linear shear profile).
 
@@ -269,21 +272,27 @@ COUETTE_DSMC_DEF void couette_xoshiro256_fill(void *g, uint64_t *buf, size_t n);
 #include <stdarg.h>
 #include <string.h>
 /* the particle loop takes two particles at a time in SSE2 where the compiler targets
-   it (all x86-64), and moves 4 (AVX2) or 8 (AVX-512F with DQ) at a time where the
-   build targets those (-mavx2, -march=native, ...); COUETTE_DSMC_NO_SIMD selects the
-   scalar loop. All give bitwise the same results: each lane does the scalar path's
-   operations in its order (no fused multiply-add), the relaxation clock is an integer
-   sum, and a vector that relaxes or meets a wall is done by the scalar path. */
+   it (all x86-64); with COUETTE_DSMC_WIDE defined it moves 4 (AVX2) or 8 (AVX-512F
+   with DQ) at a time where the build targets those (-mavx2, -march=native, ...);
+   COUETTE_DSMC_NO_SIMD selects the scalar loop. All give bitwise the same results:
+   each lane does the scalar path's operations in its order (no fused multiply-add),
+   the relaxation clock is an integer sum, and a vector that relaxes or meets a wall is
+   done by the scalar path. The wide moves are opt-in because they are slower where
+   they were measured: on a Sapphire Rapids Xeon, the Fig. 3 system at 4e5 particles
+   took 3.75 ns a particle-step with the SSE2 pairs and 5.2-5.5 ns with the AVX-512
+   moves (5.8 with AVX2), 4.3 against 6.0 ns at 4e6 (tests/bench_versions.sh; the
+   wide loads of just-stored particles and the per-lane fallbacks cost more than the
+   arithmetic they save in a loop bound by its scatter-adds). */
 #if !defined(COUETTE_DSMC_NO_SIMD) && (defined(__SSE2__) || defined(_M_X64) || (defined(_M_IX86_FP) && _M_IX86_FP >= 2))
 #define COUETTE_DSMC__SSE2 1
 #include <emmintrin.h>
 #else
 #define COUETTE_DSMC__SSE2 0
 #endif
-#if COUETTE_DSMC__SSE2 && defined(__AVX512F__) && defined(__AVX512DQ__)
+#if COUETTE_DSMC__SSE2 && defined(COUETTE_DSMC_WIDE) && defined(__AVX512F__) && defined(__AVX512DQ__)
 #define COUETTE_DSMC__WIDE 8
 #include <immintrin.h>
-#elif COUETTE_DSMC__SSE2 && defined(__AVX2__)
+#elif COUETTE_DSMC__SSE2 && defined(COUETTE_DSMC_WIDE) && defined(__AVX2__)
 #define COUETTE_DSMC__WIDE 4
 #include <immintrin.h>
 #else

@@ -33,6 +33,19 @@ static volatile double sink;
         (out) = best_ / (n);                                         \
     } while (0)
 
+/* one step of the streaming loop; a function of its own that the compiler may not
+   inline, so that it cannot interchange the loops over steps and particles (gcc -O3
+   does, and then streams the arrays once for all steps: 0.26 ns a "particle-step") */
+#if defined(__GNUC__) || defined(__clang__)
+__attribute__((noinline))
+#endif
+static void stream_step(double *y, double *vx, double *vy, double *vz, long N, double f, double dt)
+{
+    long k;
+    for (k = 0; k < N; ++k) { y[k] += vy[k] * dt; vx[k] *= f; vy[k] *= f; vz[k] *= f; }
+}
+static void (*volatile stream_fn)(double *, double *, double *, double *, long, double, double) = stream_step;
+
 /* The kinetic-model stepper next to a loop that only streams the same particle
    arrays (y, vx, vy, vz: read and written once per step), the memory limit. */
 static void bench_dsmc(double *acc)
@@ -66,8 +79,7 @@ static void bench_dsmc(double *acc)
         for (k = 0; k < N; ++k) { y[k] = 0; vx[k] = vy[k] = vz[k] = 1e-3 * (k % 7); }
         BEST_OF(5, 1, {
             long st;
-            for (st = 0; st < steps; ++st)
-                for (k = 0; k < N; ++k) { y[k] += vy[k] * dt; vx[k] *= f; vy[k] *= f; vz[k] *= f; }
+            for (st = 0; st < steps; ++st) stream_fn(y, vx, vy, vz, N, f, dt);
         }, ts);
         ts /= (double)steps * N;
         *acc += y[N / 2];

@@ -1,6 +1,7 @@
 /* One figure of the kinetic-model stepper, for tests/bench_versions.sh: ns per
    particle-step of the Fig. 3 system (L = 3.25, 163 layers, dt = 0.003) at N
-   particles (argv[1], default 4e5), best of 5. Built against whichever couette_dsmc.h
+   particles (argv[1], default 4e5), best of 5 repetitions of 2e8/N steps (or argv[2]
+   steps, e.g. for a run under callgrind). Built against whichever couette_dsmc.h
    the include path finds first, so that two versions of the header can be timed side
    by side on the same machine. */
 #define _POSIX_C_SOURCE 199309L
@@ -29,7 +30,8 @@ int main(int argc, char **argv)
     double best = 1e300;
     int r;
     if (N < 1000) return 2;
-    steps = (long)(2e8 / N);
+    steps = argc > 2 ? atol(argv[2]) : (long)(2e8 / N);
+    if (steps < 1) return 2;
     couette_dsmc_config_default(&c);
     c.N2 = N / 2; c.N1 = N - N / 2;
     c.t_transient = 1e6; c.t_average = 1; c.batches = 2;
