@@ -2,6 +2,7 @@
 # Markdown tables for the README from the DSMC data under examples/figures/:
 #   sh examples/tables.sh sweep     [dir]   every sweep point: DSMC value(error) and theory
 #   sh examples/tables.sh fig11     [dir]   the Fig. 11 system: Boltzmann DSMC, kinetic DSMC, theory
+#   sh examples/tables.sh check     [dir]   issue 12's bounds over the sweep at L >= 5 (misses listed)
 # value(error) is the batch-means standard error on the last digits shown.
 set -eu
 what=${1:-sweep}
@@ -50,8 +51,29 @@ fig11)
                        th(t[1, q[k]]), th(t[2, q[k]])
         }' "$dir/fig11_boltzmann_summary.tsv" "$dir/fig11_kinetic_summary.tsv"
     ;;
+check)
+    # issue 12's test of the sweep: at L >= 5, chi, eta, eta1, N1 within 3 sigma + 0.3 %
+    # of the theory, lambda1 and phi1 within 3 sigma + 2 %; every miss listed
+    awk -F '\t' '
+        NR == 1 { for (i = 1; i <= NF; ++i) c[$i] = i; next }
+        $c["L"] + 0 >= 5 {
+            n = split("chi eta eta1 N1 lambda1 phi1", q, " ")
+            for (k = 1; k <= n; ++k) {
+                v = $c[q[k]]; e = $c[q[k] "_err"]; t = $c[q[k] "_theory"]
+                if (v == "-" || t == "-" || t + 0 == 0) continue
+                tol = 3 * e + (k <= 4 ? 0.003 : 0.02) * (t < 0 ? -t : t); d = v - t
+                tested++
+                if ((d < 0 ? -d : d) > tol) {
+                    miss++
+                    printf "miss: alpha %s mu %s L %s U %s  %s = %s +- %s, theory %s: %+.2f %% (%.1f sigma)\n",
+                           $c["alpha"], $c["mu"], $c["L"], $c["U"], q[k], v, e, t, 100 * d / t, (e > 0 ? d / e : 0)
+                }
+            }
+        }
+        END { printf "%d of %d tests within the bounds, %d outside\n", tested - miss, tested, miss }' "$dir/dsmc_points.tsv"
+    ;;
 *)
-    echo "usage: sh examples/tables.sh sweep|fig11 [dir]" >&2
+    echo "usage: sh examples/tables.sh sweep|fig11|check [dir]" >&2
     exit 2
     ;;
 esac
