@@ -48,10 +48,12 @@
        relaxation exact (otherwise layers of few particles heat spuriously, at a
        relative rate nu/N, and hot rarefied regions run away). Likewise |u1 - u2|^2
        in (4.18) and (4.1) is the unbiased estimate from the two layer means. What
-       remains is an O(1/N) bias of the fields (relaxed particles are correlated
-       through the shared estimated centre): at N = 25 per layer T is 1 % low and chi
-       0.6 % low at equilibrium, falling as 1/N (about 0.1 % at N = 200); keep
-       N >= 200 per layer for sub-percent work;
+       remains is a bias of the fields of order 1/N (relaxed particles are
+       correlated through the shared estimated centre and the paid-back noise): at
+       equilibrium (examples/nscan.sh) chi is +0.60, +0.20, +0.15, +0.09 % high and
+       P_yy/P_xx - 1 is +0.8, +0.2, +0.05, +0.09 % at N = 25, 50, 100, 200 per
+       layer, and T2 +0.21(5) % above T_w at N = 200; keep N >= 200 per layer for
+       sub-percent work;
      * drag (MC2): v -> u_i + exp(-zeta_i2 dt/2)(v - u_i), zeta_i2 from (4.1) with its
        (u_i - u_j)^2 term;
      * free flight y -> y + v_y dt; a particle that reaches a wall is re-emitted by
