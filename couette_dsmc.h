@@ -52,8 +52,11 @@
        correlated through the shared estimated centre and the paid-back noise): at
        equilibrium (examples/nscan.sh) chi is +0.60, +0.20, +0.15, +0.09 % high and
        P_yy/P_xx - 1 is +0.8, +0.2, +0.05, +0.09 % at N = 25, 50, 100, 200 per
-       layer, and T2 +0.21(5) % above T_w at N = 200; keep N >= 200 per layer for
-       sub-percent work;
+       layer, and T2 +0.21(5) % above T_w at N = 200; in shear the viscosities come
+       out about +1.1/N high (+4.2 % at N = 25, +0.6 % at 200, the same for the
+       impurity; N1 +1.5/N), which the payback of the relaxation noise (below)
+       brings in (examples/figures/validation.md). Keep N >= 200 per layer, and
+       400 or more (or extrapolate in 1/N) for the viscosities to 0.3 %;
      * drag (MC2): v -> u_i + exp(-zeta_i2 dt/2)(v - u_i), zeta_i2 from (4.1) with its
        (u_i - u_j)^2 term;
      * free flight y -> y + v_y dt; a particle that reaches a wall is re-emitted by

@@ -84,7 +84,7 @@ run_one() {
         "$SIM" --quiet --alpha22 "$alpha" --mu "$mu" --omega 1 --L "$L" --U "$U" --N2 "$1" --N1 "$1" --layers "$2" \
             --t-transient "$3" --t-average "$4" --batches 64 --seed "${SWEEP_SEED:-1}" ${SWEEP_EXTRA:-} \
             --checkpoint "$ck" --checkpoint-every 300 >"$f.part" 2>"$OUT/runs/$tag.err"
-    fi && mv "$f.part" "$f" && rm -f "$ck" && echo "sweep: $tag done" >&2 ||
+    fi && mv "$f.part" "$f" && rm -f "$ck" "$ck".* && echo "sweep: $tag done" >&2 ||
         echo "sweep: $tag FAILED (see $OUT/runs/$tag.err)" >&2
     rm -rf "$lock"
 }
