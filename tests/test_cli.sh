@@ -56,25 +56,30 @@ $SIM $RUN --model boltzmann >"$T/bz.tsv" 2>"$T/bz.err"; rc=$?
 check "[ $rc -eq 0 ] && grep -q '^eta1	' '$T/bz.tsv' && grep -q '^p1_spread	' '$T/bz.tsv' && ! cmp -s '$T/a.tsv' '$T/bz.tsv'" \
       "boltzmann run: exit $rc, $(cat "$T/bz.err")"
 
-# interrupted by SIGINT, then resumed
-$SIM $RUN --checkpoint "$T/ck" >"$T/b1.tsv" 2>"$T/b1.err" &
+# interrupted by SIGINT, then resumed. The signals are sent on progress (the run's
+# own progress line at 20 %), not after a fixed sleep, so that they fall mid-way on a
+# machine of any speed; IRUN is a longer run than RUN for the same reason.
+wait_until() { n=0; while ! eval "$1"; do sleep 0.05; n=$((n + 1)); [ "$n" -lt 1200 ] || return 1; done; }
+IRUN="--N2 20000 --N1 20000 --t-transient 4 --t-average 40 --batches 4 --seed 11"
+$SIM $IRUN --quiet >"$T/ai.tsv" 2>/dev/null
+$SIM $IRUN --checkpoint "$T/ck" >"$T/b1.tsv" 2>"$T/b1.err" &
 pid=$!
-sleep 1
+wait_until "grep -q ' 20%' '$T/b1.err' || ! kill -0 $pid 2>/dev/null"
 kill -INT $pid 2>/dev/null
 wait $pid; rc=$?
 check "[ $rc -eq 130 ] && [ -s '$T/ck' ] && grep -q 'resume' '$T/b1.err'" "SIGINT: exit $rc (130 expected; the run may have been too fast), $(cat "$T/b1.err")"
 $SIM --resume "$T/ck" --quiet >"$T/b.tsv" 2>"$T/b.err"; rc=$?
-check "[ $rc -eq 0 ] && cmp -s '$T/a.tsv' '$T/b.tsv'" "resumed after SIGINT differs: $(diff "$T/a.tsv" "$T/b.tsv" | head -5)"
+check "[ $rc -eq 0 ] && cmp -s '$T/ai.tsv' '$T/b.tsv'" "resumed after SIGINT differs: $(diff "$T/ai.tsv" "$T/b.tsv" | head -5)"
 
 # killed without warning: resume from the last periodic checkpoint
-$SIM $RUN --checkpoint "$T/ck2" --checkpoint-every 0.3 >/dev/null 2>&1 &
+$SIM $IRUN --checkpoint "$T/ck2" --checkpoint-every 0.3 >/dev/null 2>"$T/k.err" &
 pid=$!
-sleep 1.2
+wait_until "grep -q ' 30%' '$T/k.err' && [ -s '$T/ck2' ] || ! kill -0 $pid 2>/dev/null"
 kill -KILL $pid 2>/dev/null
 wait $pid 2>/dev/null
 if [ -s "$T/ck2" ]; then
     $SIM --resume "$T/ck2" --quiet >"$T/c.tsv" 2>"$T/c.err"; rc=$?
-    check "[ $rc -eq 0 ] && cmp -s '$T/a.tsv' '$T/c.tsv'" "resumed after SIGKILL differs"
+    check "[ $rc -eq 0 ] && cmp -s '$T/ai.tsv' '$T/c.tsv'" "resumed after SIGKILL differs"
 else
     bad "no periodic checkpoint was written before SIGKILL"
 fi
