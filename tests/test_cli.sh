@@ -57,14 +57,17 @@ check "[ $rc -eq 0 ] && grep -q '^eta1	' '$T/bz.tsv' && grep -q '^p1_spread	' '$
       "boltzmann run: exit $rc, $(cat "$T/bz.err")"
 
 # interrupted by SIGINT, then resumed. The signals are sent on progress (the run's
-# own progress line at 20 %), not after a fixed sleep, so that they fall mid-way on a
+# own progress lines past 20 %), not after a fixed sleep, so that they fall mid-way on a
 # machine of any speed; IRUN is a longer run than RUN for the same reason.
 wait_until() { n=0; while ! eval "$1"; do sleep 0.05; n=$((n + 1)); [ "$n" -lt 1200 ] || return 1; done; }
+# the progress lines ("couette-sim:  24%  t = ..."), printed every few tenths of a
+# second, have reached P %
+reached() { awk -v P="$2" '{ for (i = 1; i <= NF; ++i) if ($i ~ /^[0-9]+%$/) p = $i + 0 } END { exit !(p >= P) }' "$1"; }
 IRUN="--N2 20000 --N1 20000 --t-transient 4 --t-average 40 --batches 4 --seed 11"
 $SIM $IRUN --quiet >"$T/ai.tsv" 2>/dev/null
 $SIM $IRUN --checkpoint "$T/ck" >"$T/b1.tsv" 2>"$T/b1.err" &
 pid=$!
-wait_until "grep -q ' 20%' '$T/b1.err' || ! kill -0 $pid 2>/dev/null"
+wait_until "reached '$T/b1.err' 20 || ! kill -0 $pid 2>/dev/null"
 kill -INT $pid 2>/dev/null
 wait $pid; rc=$?
 check "[ $rc -eq 130 ] && [ -s '$T/ck' ] && grep -q 'resume' '$T/b1.err'" "SIGINT: exit $rc (130 expected; the run may have been too fast), $(cat "$T/b1.err")"
@@ -74,7 +77,7 @@ check "[ $rc -eq 0 ] && cmp -s '$T/ai.tsv' '$T/b.tsv'" "resumed after SIGINT dif
 # killed without warning: resume from the last periodic checkpoint
 $SIM $IRUN --checkpoint "$T/ck2" --checkpoint-every 0.3 >/dev/null 2>"$T/k.err" &
 pid=$!
-wait_until "grep -q ' 30%' '$T/k.err' && [ -s '$T/ck2' ] || ! kill -0 $pid 2>/dev/null"
+wait_until "reached '$T/k.err' 30 && [ -s '$T/ck2' ] || ! kill -0 $pid 2>/dev/null"
 kill -KILL $pid 2>/dev/null
 wait $pid 2>/dev/null
 if [ -s "$T/ck2" ]; then
