@@ -126,13 +126,13 @@ figures: all
 
 # ---- benchmarks and reports ----
 # -O3 and this CPU for the stepper and the streaming loop it is compared with alike
-$(B)/bench: tests/bench.c tests/bench_baseline.h $(HDR) $(DHDR) | $(B)
+$(B)/bench: tests/bench.c tests/bench_baseline.h tests/bench_clock.h $(HDR) $(DHDR) | $(B)
 	$(CC) -O3 $(NATIVE) -std=c99 -Wall -Wextra -o $@ $< $(LDLIBS)
 bench: $(B)/bench
 	@$(B)/bench
 # the kinetic stepper against another commit's (REV, default the first-order stepper)
 bench-versions:
-	@sh tests/bench_versions.sh $(REV)
+	@CC="$(CC)" NATIVE="$(NATIVE)" sh tests/bench_versions.sh $(REV)
 
 $(B)/accuracy: tests/accuracy.c $(HDR) $(TESTHDR) | $(B)
 	$(CC) -O2 -std=c99 $(WARN) -o $@ $< $(LDLIBS)

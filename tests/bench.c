@@ -6,16 +6,9 @@
 #define COUETTE_DSMC_IMPLEMENTATION
 #include "../couette_dsmc.h"
 #include "bench_baseline.h"
+#include "bench_clock.h"
 #include <stdio.h>
 #include <stdlib.h>
-#include <time.h>
-
-static double now(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return t.tv_sec + 1e-9 * t.tv_nsec;
-}
 
 static volatile double sink;
 

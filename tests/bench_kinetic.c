@@ -9,16 +9,9 @@
 #include "couette.h"
 #define COUETTE_DSMC_IMPLEMENTATION
 #include "couette_dsmc.h"
+#include "bench_clock.h"
 #include <stdio.h>
 #include <stdlib.h>
-#include <time.h>
-
-static double now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
 
 int main(int argc, char **argv)
 {

@@ -13,7 +13,8 @@ trap 'rm -rf "$T"' EXIT
 mkdir "$T/old"
 git show "$REV:couette_dsmc.h" >"$T/old/couette_dsmc.h"
 cp couette.h "$T/old/"
-NATIVE=$($CC -march=native -E -x c /dev/null >/dev/null 2>&1 && echo -march=native || echo "")
+# the Makefile's NATIVE when run by make bench-versions, else the same test
+NATIVE=${NATIVE-$($CC -march=native -E -x c /dev/null >/dev/null 2>&1 && echo -march=native || echo "")}
 $CC -O3 $NATIVE -std=c99 -I"$T/old" -o "$T/b_old" tests/bench_kinetic.c -lm
 $CC -O3 $NATIVE -std=c99 -I. -o "$T/b_new" tests/bench_kinetic.c -lm
 echo "kinetic stepper, Fig. 3 system, N = $N, ns per particle-step ($CC -O3 $NATIVE)"
