@@ -44,6 +44,7 @@ TESTS := $(B)/test_c99 $(B)/test_c11 $(B)/test_sanitize $(B)/test_solver $(B)/te
          $(B)/test_link $(B)/test_static \
          $(B)/test_simd $(B)/test_simd_native $(B)/test_simd_avx2 $(B)/test_cpp11 $(B)/test_cpp11_clang $(B)/test_cpp17_clang \
          $(B)/test_dsmc $(B)/test_dsmc_c11_quick $(B)/test_dsmc_sanitize_quick \
+         $(B)/test_payback $(B)/test_payback_energy $(B)/test_payback_none \
          $(B)/fuzz_checkpoint $(B)/fuzz_points tests/test_cli.sh tests/test_scale.sh
 
 $(B)/test_c99: tests/test_couette.c $(HDR) $(TESTHDR) | $(B)
@@ -102,6 +103,13 @@ $(B)/test_dsmc_c11: tests/test_dsmc.c tests/check.h $(HDR) $(DHDR) | $(B)
 	$(CC) $(CFLAGS) -std=c11 $(WARN) -o $@ $< $(LDLIBS)
 $(B)/test_dsmc_sanitize: tests/test_dsmc.c tests/check.h $(HDR) $(DHDR) | $(B)
 	$(CC) $(SAN) -O2 -std=c99 $(WARN) -o $@ $< $(LDLIBS)
+# what the relaxations conserve under each COUETTE_DSMC_PAYBACK (3, the default; 2; 0)
+$(B)/test_payback: tests/test_payback.c tests/check.h $(DHDR) | $(B)
+	$(CC) $(CFLAGS) -std=c99 $(WARN) -o $@ $< $(LDLIBS)
+$(B)/test_payback_energy: tests/test_payback.c tests/check.h $(DHDR) | $(B)
+	$(CC) $(CFLAGS) -std=c99 $(WARN) -DCOUETTE_DSMC_PAYBACK=2 -o $@ $< $(LDLIBS)
+$(B)/test_payback_none: tests/test_payback.c tests/check.h $(DHDR) | $(B)
+	$(CC) $(CFLAGS) -std=c11 $(WARN) -DCOUETTE_DSMC_PAYBACK=0 -o $@ $< $(LDLIBS)
 # hostile checkpoints: targeted and random corruptions must be refused, never crash
 $(B)/fuzz_checkpoint: tests/fuzz_checkpoint.c tests/check.h $(DHDR) | $(B)
 	$(CC) $(SAN) -std=c99 $(WARN) -o $@ $< $(LDLIBS)

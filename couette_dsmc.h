@@ -288,6 +288,19 @@ COUETTE_DSMC_DEF void couette_xoshiro256_fill(void *g, uint64_t *buf, size_t n);
    moves (5.8 with AVX2), 4.3 against 6.0 ns at 4e6 (tests/bench_versions.sh; the
    wide loads of just-stored particles and the per-lane fallbacks cost more than the
    arithmetic they save in a loop bound by its scatter-adds). */
+/* COUETTE_DSMC_PAYBACK: which part of the relaxations' noise the kinetic mode pays
+   back (couette_dsmc__correct): 3, momentum and energy (the default); 2, the energy
+   only; 0, none (the plain kinetic-model DSMC, conserving both only on average). A
+   diagnostic switch, kept because the choice trades two errors: the payback silences
+   the noise in the slow hydrodynamic modes, and its momentum part raises the
+   viscosities by ~1/N (examples/payback.sh, examples/figures/validation.md). Every
+   setting is tested for what it conserves (tests/test_payback.c). */
+#ifndef COUETTE_DSMC_PAYBACK
+#define COUETTE_DSMC_PAYBACK 3
+#endif
+#if COUETTE_DSMC_PAYBACK != 0 && COUETTE_DSMC_PAYBACK != 2 && COUETTE_DSMC_PAYBACK != 3
+#error "COUETTE_DSMC_PAYBACK must be 3 (momentum and energy), 2 (energy) or 0 (none)"
+#endif
 #if !defined(COUETTE_DSMC_NO_SIMD) && (defined(__SSE2__) || defined(_M_X64) || (defined(_M_IX86_FP) && _M_IX86_FP >= 2))
 #define COUETTE_DSMC__SSE2 1
 #include <emmintrin.h>
@@ -705,9 +718,14 @@ static void couette_dsmc__correct(couette_dsmc *s, int sp, int pay)
         double *q = D + COUETTE_DSMC__DEBT * I, N = a[0], u[3], f = F[I].f, g[3], p, ev[3], ev2, sv2;
         g[0] = F[I].gx; g[1] = F[I].gy; g[2] = F[I].gz;   /* the model's own drag map */
         for (j = 0; j < 3; ++j) u[j] = N > 0 ? a[1 + j] / N : 0.0;
+        if (pay && COUETTE_DSMC_PAYBACK == 0) {            /* nothing paid back */
+            for (j = 0; j < COUETTE_DSMC__DEBT; ++j) q[j] = 0.0;
+            continue;
+        }
         if (pay) {                                         /* the shift and the scale */
             double del[3], s2, ud = 0, dd = 0, K = 0.5 * m * (a[4] - N * (u[0] * u[0] + u[1] * u[1] + u[2] * u[2]));
             q[4] = q[5] = q[6] = q[7] = 0.0;
+            if (!(COUETTE_DSMC_PAYBACK & 1)) q[0] = q[1] = q[2] = 0.0;   /* the energy only */
             if (N >= 2 && K > 0 && f > 0) {
                 for (j = 0; j < 3; ++j) { del[j] = -q[j] / (N * m); ud += u[j] * del[j]; dd += del[j] * del[j]; }
                 s2 = 1.0 - (q[3] + 0.5 * N * m * (2.0 * ud + dd)) / (f * f * K);

@@ -14,18 +14,25 @@
 #
 #   sh examples/nscan.sh           about 25 CPU-minutes; table to examples/figures/nscan.tsv
 #   NSCAN_OUT=file NSCAN_JOBS=2    elsewhere; threads for the replicas [1]
+#   NSCAN_SIM=prog NSCAN_N="25 100" NSCAN_CASES=shear
+#                                  another build of couette-sim, some N, one case
+#                                  (examples/payback.sh)
 set -eu
 cd "$(dirname "$0")/.."
-SIM=build/couette-sim
+SIM=${NSCAN_SIM:-build/couette-sim}
 [ -x "$SIM" ] || { echo "nscan: $SIM missing; run make first" >&2; exit 1; }
 OUT=${NSCAN_OUT:-examples/figures/nscan.tsv}
 JOBS=${NSCAN_JOBS:-1}
+NS=${NSCAN_N:-25 50 100 200}
+CASES=${NSCAN_CASES:-equilibrium shear}
 S=8
 T=$(mktemp -d "${TMPDIR:-/tmp}/couette-nscan.XXXXXX")
 trap 'rm -rf "$T"' EXIT
 
 printf 'case\tper_layer\tquantity\trel_dev\trel_dev_err\n' >"$T/table"
-for n in 25 50 100 200; do
+case " $CASES " in *" equilibrium "*) eq=$NS ;; *) eq= ;; esac
+case " $CASES " in *" shear "*) sh=$NS ;; *) sh= ;; esac
+for n in $eq; do
     N=$((100 * n))
     for s in $(seq 1 $S); do
         "$SIM" --quiet --alpha22 1 --mu 2 --L 8 --U 0 --N2 $N --N1 $N --layers 100 --t-transient 20 \
@@ -42,7 +49,7 @@ for n in 25 50 100 200; do
                   printf "equilibrium\t%d\t%s\t%+.5f\t%.5f\n", n, name[k], mu, sd / sqrt(S) } }' >>"$T/table"
     echo "nscan: equilibrium, $n a layer done" >&2
 done
-for n in 25 50 100 200; do
+for n in $sh; do
     N=$((250 * n)); R=$((800 / n))
     "$SIM" --quiet --alpha22 0.9 --mu 2 --omega 1 --L 8 --U 10 --N2 $N --N1 $N --layers 250 --t-transient 62 \
         --t-average 150 --batches 64 --seed 1 --replicas $R --threads "$JOBS" >"$T/sh$n.tsv"

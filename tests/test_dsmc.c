@@ -198,10 +198,11 @@ static void test_equilibrium(void)
             CHECK(fabs(mean - 1) < 4 * err + 2e-3, "species %d: <T>/T_w = %.5f +- %.5f", sp, mean, err);
         }
     }
-    /* time-averaged profiles: uniform density and temperature, no flow (the layers'
-       momentum is conserved by the relaxations only on average: its random walk, damped
-       by the walls on a slow viscous time, leaves flows of ~0.01-0.03 v0 in 20 tau-bar
-       averages at 1000 particles a layer) */
+    /* time-averaged profiles: uniform density and temperature, no flow (the tolerance
+       dates from the stepper without the noise payback, whose momentum random walk,
+       damped by the walls on a slow viscous time, left flows of ~0.01-0.03 v0 in
+       20 tau-bar averages at 1000 particles a layer; tests/test_payback.c checks what
+       the payback conserves) */
     couette_dsmc_profile(s, 2, -1, 1, cell);
     {
         double tol = 0.02 * sqrt(2e5 / c.N2);
