@@ -10,6 +10,8 @@
 #   EXTRA="--dt 0.0015" NAME=dt0.0015 SEEDS=4 sh examples/seeds.sh
 #                                           the same with further couette-sim flags
 #                                           (SWEEP_EXTRA of sweep.sh), kept apart by NAME
+#   SWEEP_SIM=prog NAME=... sh examples/seeds.sh
+#                                           another build of couette-sim (sweep.sh's)
 #
 # Runs go to examples/figures/seeds/s<seed>/runs/; the table to
 # examples/figures/seeds/<point>.tsv, columns: quantity, mean over the seeds, their
@@ -24,6 +26,7 @@ JOBS=${JOBS:-2}
 EXTRA=${EXTRA:-}
 DIR=examples/figures/seeds${NAME:+/$NAME}
 [ -z "$EXTRA" ] || [ -n "${NAME:-}" ] || { echo "seeds: EXTRA needs a NAME" >&2; exit 2; }
+[ -z "${SWEEP_SIM:-}" ] || [ -n "${NAME:-}" ] || { echo "seeds: SWEEP_SIM needs a NAME" >&2; exit 2; }
 tag=$(echo "$POINT" | awk -F: '{ printf "a%s_mu%s_L%s_U%s", $1, $2, $3, $4 }')
 mkdir -p "$DIR"
 seq 1 "$SEEDS" | xargs -P "$JOBS" -I{} env FIGURES_DIR="$DIR/s{}" SWEEP_SEED={} SWEEP_POINTS="$POINT" \

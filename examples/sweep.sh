@@ -23,9 +23,10 @@
 #   SWEEP_POINTS="0.9:2:20:10 ..."  only these points (alpha:mu:L:U)
 #   SWEEP_SEED=S                   seed of every run [1] (examples/seeds.sh)
 #   SWEEP_EXTRA="--dt 0.0015"      further couette-sim flags (they override the sizes)
+#   SWEEP_SIM=prog                 another build of couette-sim [build/couette-sim]
 set -eu
 cd "$(dirname "$0")/.."
-SIM=build/couette-sim
+SIM=${SWEEP_SIM:-build/couette-sim}
 [ -x "$SIM" ] || { echo "sweep: $SIM missing; run make first" >&2; exit 1; }
 if [ "${FIGURES_QUICK:-0}" = 1 ]; then
     OUT=${FIGURES_DIR:-build/figures-quick}
