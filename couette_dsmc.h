@@ -54,9 +54,11 @@
        P_yy/P_xx - 1 is +0.8, +0.2, +0.05, +0.09 % at N = 25, 50, 100, 200 per
        layer, and T2 +0.21(5) % above T_w at N = 200; in shear the viscosities come
        out about +1.1/N high (+4.2 % at N = 25, +0.6 % at 200, the same for the
-       impurity; N1 +1.5/N), which the payback of the relaxation noise (below)
-       brings in (examples/figures/validation.md). Keep N >= 200 per layer, and
-       400 or more (or extrapolate in 1/N) for the viscosities to 0.3 %;
+       impurity; N1 +1.5/N), which the momentum part of the payback of the
+       relaxation noise (below) brings in: built with COUETTE_DSMC_PAYBACK=2 or 0
+       (no momentum payback) eta is within 0.1 % of the theory at 100 a layer
+       (examples/payback.sh, examples/figures/validation.md). Keep N >= 200 per
+       layer, and 400 or more (or extrapolate in 1/N) for the viscosities to 0.3 %;
      * drag (MC2): v -> u_i + exp(-zeta_i2 dt/2)(v - u_i), zeta_i2 from (4.1) with its
        (u_i - u_j)^2 term;
      * free flight y -> y + v_y dt; a particle that reaches a wall is re-emitted by
