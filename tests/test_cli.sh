@@ -58,11 +58,9 @@ check "[ $rc -eq 0 ] && grep -q '^eta1	' '$T/bz.tsv' && grep -q '^p1_spread	' '$
 
 # interrupted by SIGINT, then resumed. The signals are sent on progress (the run's
 # own progress lines past 20 %), not after a fixed sleep, so that they fall mid-way on a
-# machine of any speed; IRUN is a longer run than RUN for the same reason.
-wait_until() { n=0; while ! eval "$1"; do sleep 0.05; n=$((n + 1)); [ "$n" -lt 1200 ] || return 1; done; }
-# the progress lines ("couette-sim:  24%  t = ..."), printed every few tenths of a
-# second, have reached P %
-reached() { awk -v P="$2" '{ for (i = 1; i <= NF; ++i) if ($i ~ /^[0-9]+%$/) p = $i + 0 } END { exit !(p >= P) }' "$1"; }
+# machine of any speed (tests/progress.sh: wait_until, reached); IRUN is a longer run
+# than RUN for the same reason.
+. tests/progress.sh
 IRUN="--N2 20000 --N1 20000 --t-transient 4 --t-average 40 --batches 4 --seed 11"
 $SIM $IRUN --quiet >"$T/ai.tsv" 2>/dev/null
 $SIM $IRUN --checkpoint "$T/ck" >"$T/b1.tsv" 2>"$T/b1.err" &

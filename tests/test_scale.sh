@@ -16,11 +16,8 @@ pass=0; fail=0
 ok()  { pass=$((pass + 1)); }
 bad() { fail=$((fail + 1)); echo "FAIL [scale] $*"; }
 check() { if eval "$1"; then ok; else bad "$2"; fi; }
-# Signals are sent on progress, not after a fixed sleep, so that they fall mid-way on
-# a machine of any speed and load: wait_until COND polls (every 0.05 s, at most 60 s);
-# cpu_ticks PID is the CPU time the process has used (all threads, 1/100 s).
-wait_until() { n=0; while ! eval "$1"; do sleep 0.05; n=$((n + 1)); [ "$n" -lt 1200 ] || return 1; done; }
-cpu_ticks() { awk '{ print $14 + $15 }' "/proc/$1/stat" 2>/dev/null || echo 0; }
+# signals on progress: wait_until, cpu_ticks
+. tests/progress.sh
 
 # the MPI build is required (CI installs Open MPI): its absence is a failure, loudly
 MPIRUN=""
