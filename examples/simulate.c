@@ -166,12 +166,14 @@ static int g_default_threads = 1;
 static char g_prog[64] = "couette-sim";     /* prefix of the messages */
 
 /* Signals are blocked in every thread but the main one, which moves g_stop into
-   g_stop_all here; the other threads see it through the mutex. */
+   g_stop_all here; the other threads see it through the mutex and never read g_stop
+   itself (the handler writes it without a lock; ThreadSanitizer reported a worker's
+   read of it, which the old order of the test made, racing with that write). */
 static int stop_requested(void)
 {
     int r;
     pthread_mutex_lock(&g_mu);
-    if (g_stop && pthread_equal(pthread_self(), g_main_thread)) g_stop_all = 1;
+    if (pthread_equal(pthread_self(), g_main_thread) && g_stop) g_stop_all = 1;
     r = g_stop_all;
     pthread_mutex_unlock(&g_mu);
     return r;
