@@ -49,16 +49,11 @@
        relative rate nu/N, and hot rarefied regions run away). Likewise |u1 - u2|^2
        in (4.18) and (4.1) is the unbiased estimate from the two layer means. What
        remains is a bias of the fields of order 1/N (relaxed particles are
-       correlated through the shared estimated centre and the paid-back noise): at
-       equilibrium (examples/nscan.sh) chi is +0.60, +0.20, +0.15, +0.09 % high and
-       P_yy/P_xx - 1 is +0.8, +0.2, +0.05, +0.09 % at N = 25, 50, 100, 200 per
-       layer, and T2 +0.21(5) % above T_w at N = 200; in shear the viscosities come
-       out about +1.1/N high (+4.2 % at N = 25, +0.6 % at 200, the same for the
-       impurity; N1 +1.5/N), which the momentum part of the payback of the
-       relaxation noise (below) brings in: built with COUETTE_DSMC_PAYBACK=2 or 0
-       (no momentum payback) eta is within 0.1 % of the theory at 100 a layer
-       (examples/payback.sh, examples/figures/validation.md). Keep N >= 200 per
-       layer, and 400 or more (or extrapolate in 1/N) for the viscosities to 0.3 %;
+       correlated through the shared estimated fields): in shear (alpha = 0.9,
+       mu = 2, L = 8, U = 10; examples/nscan.sh) chi +0.90(7), eta +0.84(11), eta1
+       +1.94(15), N1 +3.56(18) % at N = 25 per layer, +0.11(6), +0.10(10), +0.25(7),
+       +0.62(22) % at N = 100 (examples/figures/validation.md). Keep N >= 200 per
+       layer, or extrapolate in 1/N;
      * drag (MC2): v -> u_i + exp(-zeta_i2 dt/2)(v - u_i), zeta_i2 from (4.1) with its
        (u_i - u_j)^2 term;
      * free flight y -> y + v_y dt; a particle that reaches a wall is re-emitted by
@@ -67,9 +62,13 @@
    The three are applied one after the other, and the moments are sampled at the
    middle of each flight: those are the states of the symmetric (Strang) splitting,
    with an O(dt^2) error (sampled at the end of the flight they carried an O(nu dt)
-   one, +0.4 % in the viscosity at dt = 3e-3; see couette_dsmc__pass). The
-   noise of the relaxations in each layer's momentum and energy is paid back in the
-   next step (see couette_dsmc__correct).
+   one, +0.4 % in the viscosity at dt = 3e-3; see couette_dsmc__pass). The second and
+   third moments of each sampling step are taken about that step's layer means, with
+   the factors that make them unbiased for n particles (see couette_dsmc__centre_step:
+   about the time-averaged flow, the slow random walk of the layers' momentum, which
+   relaxations that conserve it only on average leave, counted as heat and normal
+   stress: N1 +3 % at L = 20). COUETTE_DSMC_PAYBACK selects a payback of that noise
+   in the dynamics instead (a diagnostic; see there).
    The steady state is reached from total equilibrium at T_w (or, optionally, from
    equilibrium plus a linear shear profile).
 
@@ -94,7 +93,8 @@
 #include <stdint.h>
 
 #define COUETTE_DSMC_VERSION_STRING "0.1.0"
-#define COUETTE_DSMC_FORMAT_VERSION 2   /* checkpoint layout (2: relaxation debt, fixed-point clock) */
+#define COUETTE_DSMC_FORMAT_VERSION 3   /* checkpoint layout (2: relaxation debt, fixed-point clock;
+                                           3: sampled second and third moments per step, centred) */
 
 #ifndef COUETTE_DSMC_DEF
 #ifdef COUETTE_DSMC_STATIC
@@ -291,14 +291,17 @@ COUETTE_DSMC_DEF void couette_xoshiro256_fill(void *g, uint64_t *buf, size_t n);
    wide loads of just-stored particles and the per-lane fallbacks cost more than the
    arithmetic they save in a loop bound by its scatter-adds). */
 /* COUETTE_DSMC_PAYBACK: which part of the relaxations' noise the kinetic mode pays
-   back (couette_dsmc__correct): 3, momentum and energy (the default); 2, the energy
-   only; 0, none (the plain kinetic-model DSMC, conserving both only on average). A
-   diagnostic switch, kept because the choice trades two errors: the payback silences
-   the noise in the slow hydrodynamic modes, and its momentum part raises the
-   viscosities by ~1/N (examples/payback.sh, examples/figures/validation.md). Every
+   back (couette_dsmc__correct): 0, none (the default: the plain kinetic-model DSMC,
+   conserving momentum and energy only on average); 3, momentum and energy; 2, the
+   energy only. A diagnostic switch: the payback silences the noise in the slow
+   hydrodynamic modes, but its momentum part raises the viscosities by ~1.1/N (+1.2 %
+   at 100 a layer) and the energy part alone, paid in the laboratory frame, breaks the
+   impurity's heat flux; the slow modes' noise is instead kept out of the measured
+   moments by sampling them about each step's layer means (couette_dsmc__centre_step).
+   examples/payback.sh and examples/figures/validation.md have the measurements; every
    setting is tested for what it conserves (tests/test_payback.c). */
 #ifndef COUETTE_DSMC_PAYBACK
-#define COUETTE_DSMC_PAYBACK 3
+#define COUETTE_DSMC_PAYBACK 0
 #endif
 #if COUETTE_DSMC_PAYBACK != 0 && COUETTE_DSMC_PAYBACK != 2 && COUETTE_DSMC_PAYBACK != 3
 #error "COUETTE_DSMC_PAYBACK must be 3 (momentum and energy), 2 (energy) or 0 (none)"
@@ -408,6 +411,7 @@ struct couette_dsmc {
     size_t off_acc[3];             /* per-step moments: [layers][ACC] */
     size_t off_debt[3];            /* kinetic mode: relaxation noise to pay back, [layers + 1][DEBT] */
     size_t off_samp;               /* sampled moments: [batch][species 0..1][layers][NSAMP] */
+    size_t off_step;               /* one sampling step's raw sums, [layers + 1][NSAMP]: zero between steps */
     size_t off_rng;                /* uint64_t[NRNG] */
     /* Boltzmann mode only (0 otherwise) */
     size_t off_idx[3];             /* int32 particle indices sorted by cell */
@@ -621,6 +625,8 @@ static size_t couette_dsmc__layout(const couette_dsmc_config *c, couette_dsmc *s
     }
     if (s) s->off_samp = off;
     off += couette_dsmc__round((size_t)c->batches * 2 * M * COUETTE_DSMC__NSAMP * sizeof(double));
+    if (s) s->off_step = off;
+    off += couette_dsmc__round(M * COUETTE_DSMC__NSAMP * sizeof(double));
     if (s) s->off_rng = off;
     off += couette_dsmc__round(COUETTE_DSMC__NRNG * sizeof(uint64_t));
     if (c->model == COUETTE_DSMC_BOLTZMANN) {
@@ -1217,6 +1223,65 @@ static void couette_dsmc__fold(double *a, int M, int width)
     }
 }
 
+/* ---------------------------------------------------------------------------------
+   Sampled moments about each step's layer means. The time averages of v v and
+   |v|^2 v about the time-averaged flow would count the fluctuations of the layers'
+   mean velocity from step to step as heat and normal stress: for independent
+   particles that is T/(m N) per component (a 1/N bias), and in the kinetic model,
+   whose relaxations conserve momentum only on average, the layers' momentum also
+   walks slowly (shear modes relax in ~L^2 tau-bar): measured at L = 20, 200 a layer,
+   without a correction of the dynamics, the variance of a layer's mean velocity per
+   step was 0.0165, 0.0091, 0.0121 v0^2 (x, y, z) against T/(mN) = 0.007, which put
+   N1 +3 % and M1 +30 % above the theory. The model's peculiar velocity is measured
+   from the flow its relaxations use, the step's layer mean: so each sampling step's
+   moments are centred on the layer's mean of that step, C2 = sum (v - u)(v - u) and
+   C3_i = sum |v - u|^2 (v - u)_i, made unbiased for n independent particles by the
+   factors n/(n - 1) and n^2/((n - 1)(n - 2)) (the k-statistics), and summed over the
+   batch with the raw counts and sums of v. A layer with fewer than 3 particles of
+   the species in a step contributes its moments about the mean velocity of the
+   layer at the end of the step (uncorrected): keep many particles a layer.
+   The measurement (couette_dsmc__raw_cells) turns the sums back into raw moments of
+   a sample with the time-averaged mean and those central moments.
+   --------------------------------------------------------------------------------- */
+static void couette_dsmc__centre_step(couette_dsmc *s, int sp, double *dst)
+{
+    const int M = s->cfg.layers;
+    double *q = COUETTE_DSMC__PTR(s, s->off_step, double);
+    const double *acc = COUETTE_DSMC__CPTR(s, s->off_acc[sp], double);
+    int I, i, j, k;
+    for (I = 0; I < M; ++I, q += COUETTE_DSMC__NSAMP, dst += COUETTE_DSMC__NSAMP) {
+        const double n = q[0];
+        double u[3], S[3][3], Su[3], k2 = 1.0, k3 = 1.0, trS, uu, um;
+        if (n == 0) continue;
+        if (n >= 3) {
+            for (i = 0; i < 3; ++i) u[i] = q[1 + i] / n;
+            k2 = n / (n - 1.0);
+            k3 = n * n / ((n - 1.0) * (n - 2.0));
+        } else {
+            const double *a = acc + COUETTE_DSMC__ACC * I, w = a[0] > 0 ? a[0] : n;
+            for (i = 0; i < 3; ++i) u[i] = (a[0] > 0 ? a[1 + i] : q[1 + i]) / w;
+        }
+        S[0][0] = q[4]; S[1][1] = q[5]; S[2][2] = q[6];
+        S[0][1] = S[1][0] = q[7]; S[0][2] = S[2][0] = q[8]; S[1][2] = S[2][1] = q[9];
+        trS = q[4] + q[5] + q[6];
+        uu = u[0] * u[0] + u[1] * u[1] + u[2] * u[2];
+        um = u[0] * q[1] + u[1] * q[2] + u[2] * q[3];
+        for (i = 0; i < 3; ++i) Su[i] = S[i][0] * u[0] + S[i][1] * u[1] + S[i][2] * u[2];
+        /* sum (v - u)(v - u)^T = S - u m^T - m u^T + n u u^T, m = sum v */
+        dst[0] += n;
+        for (i = 0; i < 3; ++i) dst[1 + i] += q[1 + i];
+        for (k = 0; k < 6; ++k) {
+            static const int ii[6] = {0, 1, 2, 0, 0, 1}, jj[6] = {0, 1, 2, 1, 2, 2};
+            i = ii[k]; j = jj[k];
+            dst[4 + k] += k2 * (S[i][j] - u[i] * q[1 + j] - q[1 + i] * u[j] + n * u[i] * u[j]);
+        }
+        /* sum |v - u|^2 (v - u)_i = T_i - u_i tr S - 2 (S u)_i + 2 u_i (u.m) + |u|^2 m_i - n |u|^2 u_i */
+        for (i = 0; i < 2; ++i)
+            dst[10 + i] += k3 * (q[10 + i] - u[i] * trS - 2.0 * Su[i] + 2.0 * u[i] * um + uu * q[1 + i] - n * uu * u[i]);
+        for (k = 0; k < COUETTE_DSMC__NSAMP; ++k) q[k] = 0.0;
+    }
+}
+
 /* The particles go in blocks of BLOCK: block b is moved, then the moments of block
    b - 1 (still in L1) are added up. Apart, each loop's dependency chains are short
    (the scatter-add waits on the new position, which waits on the layer's fields:
@@ -1534,8 +1599,15 @@ COUETTE_DSMC_DEF long couette_dsmc_advance(couette_dsmc *s, long max_steps)
         /* both modes sample at the middle of the flight (see the pass): the kinetic
            mode after relaxation and drag, the Boltzmann mode after the previous step's
            collisions, which are the states of the symmetric splitting either way */
-        couette_dsmc__pass(s, 2, samp ? samp + (size_t)(s->cfg.layers + 1) * COUETTE_DSMC__NSAMP : 0);
-        if (s->cfg.N1) couette_dsmc__pass(s, 1, samp);
+        {
+            double *step = samp ? COUETTE_DSMC__PTR(s, s->off_step, double) : 0;
+            couette_dsmc__pass(s, 2, step);
+            if (samp) couette_dsmc__centre_step(s, 2, samp + (size_t)(s->cfg.layers + 1) * COUETTE_DSMC__NSAMP);
+            if (s->cfg.N1) {
+                couette_dsmc__pass(s, 1, step);
+                if (samp) couette_dsmc__centre_step(s, 1, samp);
+            }
+        }
         if (s->cfg.model == COUETTE_DSMC_BOLTZMANN) {    /* the pass was a free flight */
             couette_dsmc__cells(s, 2);
             if (s->cfg.N1) couette_dsmc__cells(s, 1);
@@ -1627,33 +1699,59 @@ typedef struct {
     double cnt;
 } couette_dsmc__raw;
 
-/* raw means over layers [I0, I1) of the source's samples */
+/* raw means over layers [I0, I1) of the source's samples. Each layer's sums over the
+   batches hold its count, sum of v and the per-step centred C2, C3 (see
+   couette_dsmc__centre_step); they become the raw sums of a sample with the same
+   count and mean, u = sum v / n, and those central moments: sum v v = C2 + n u u,
+   sum |v|^2 v_i = C3_i + u_i tr C2 + 2 (C2 u)_i + n |u|^2 u_i. Then the layers add up. */
+static void couette_dsmc__uncentre(double *t)
+{
+    const double n = t[0], u[3] = {t[1] / n, t[2] / n, t[3] / n};
+    double C[3][3], tr, uu = u[0] * u[0] + u[1] * u[1] + u[2] * u[2];
+    int i;
+    C[0][0] = t[4]; C[1][1] = t[5]; C[2][2] = t[6];
+    C[0][1] = C[1][0] = t[7]; C[0][2] = C[2][0] = t[8]; C[1][2] = C[2][1] = t[9];
+    tr = t[4] + t[5] + t[6];
+    for (i = 0; i < 2; ++i)
+        t[10 + i] += u[i] * tr + 2.0 * (C[i][0] * u[0] + C[i][1] * u[1] + C[i][2] * u[2]) + n * uu * u[i];
+    t[4] += n * u[0] * u[0]; t[5] += n * u[1] * u[1]; t[6] += n * u[2] * u[2];
+    t[7] += n * u[0] * u[1]; t[8] += n * u[0] * u[2]; t[9] += n * u[1] * u[2];
+}
+
 static int couette_dsmc__raw_cells(const couette_dsmc__src *src, int sp, int I0, int I1, couette_dsmc__raw *r)
 {
     const couette_dsmc_config *c = src->c;
     double q[COUETTE_DSMC__NSAMP], S = 0;
     long N = sp == 1 ? c->N1 : c->N2;
     int rr, bb, I, k;
-    /* each batch's sums over the replicas first, in replica order, then added: so that
-       R blocks give bitwise what their element-wise sum (in replica order) gives */
     for (k = 0; k < COUETTE_DSMC__NSAMP; ++k) q[k] = 0;
     for (bb = src->b0; bb < src->b1; ++bb) {
         if (bb >= src->s0 && bb < src->s1) continue;
         for (rr = 0; rr < src->R; ++rr)
             if (rr != src->skip_r) S += couette_dsmc__src_count(src, rr, bb);
-        for (I = I0; I < I1; ++I)
+    }
+    /* each batch's sums over the replicas first, in replica order, then added: so that
+       R blocks give bitwise what their element-wise sum (in replica order) gives */
+    for (I = I0; I < I1; ++I) {
+        double t[COUETTE_DSMC__NSAMP];
+        for (k = 0; k < COUETTE_DSMC__NSAMP; ++k) t[k] = 0;
+        for (bb = src->b0; bb < src->b1; ++bb) {
+            if (bb >= src->s0 && bb < src->s1) continue;
             for (k = 0; k < COUETTE_DSMC__NSAMP; ++k) {
-                double t = 0;
+                double x = 0;
                 int first = 1;
                 for (rr = 0; rr < src->R; ++rr) {
-                    double x;
+                    double y;
                     if (rr == src->skip_r) continue;
-                    x = couette_dsmc__src_moments(src, rr, bb, sp)[(size_t)I * COUETTE_DSMC__NSAMP + k];
-                    t = first ? x : t + x;
+                    y = couette_dsmc__src_moments(src, rr, bb, sp)[(size_t)I * COUETTE_DSMC__NSAMP + k];
+                    x = first ? y : x + y;
                     first = 0;
                 }
-                q[k] += t;
+                t[k] += x;
             }
+        }
+        if (t[0] > 0) couette_dsmc__uncentre(t);
+        for (k = 0; k < COUETTE_DSMC__NSAMP; ++k) q[k] += t[k];
     }
     if (S == 0 || q[0] <= 0) return 0;
     r->cnt = q[0];
@@ -2309,6 +2407,7 @@ static int couette_dsmc__spans(const couette_dsmc *s, couette_dsmc__span *r)
     }
     r[n].off = s->off_samp; r[n].used = (size_t)c->batches * 2 * M * COUETTE_DSMC__NSAMP * sizeof(double);
     r[n++].name = "sampled moments";
+    r[n].off = s->off_step; r[n].used = M * COUETTE_DSMC__NSAMP * sizeof(double); r[n++].name = "per-step samples";
     r[n].off = s->off_rng; r[n].used = COUETTE_DSMC__NRNG * sizeof(uint64_t); r[n++].name = "RNG buffer";
     if (c->model == COUETTE_DSMC_BOLTZMANN) {
         for (sp = 1; sp <= 2; ++sp) {
@@ -2377,6 +2476,7 @@ static int couette_dsmc__check_state(couette_dsmc *s, const unsigned char *img, 
         (st = couette_dsmc__same_off(s->off_acc, r.off_acc, 3, "off_acc", msg, len)) != COUETTE_DSMC_OK ||
         (st = couette_dsmc__same_off(s->off_debt, r.off_debt, 3, "off_debt", msg, len)) != COUETTE_DSMC_OK ||
         (st = couette_dsmc__same_off(&s->off_samp, &r.off_samp, 1, "off_samp", msg, len)) != COUETTE_DSMC_OK ||
+        (st = couette_dsmc__same_off(&s->off_step, &r.off_step, 1, "off_step", msg, len)) != COUETTE_DSMC_OK ||
         (st = couette_dsmc__same_off(&s->off_rng, &r.off_rng, 1, "off_rng", msg, len)) != COUETTE_DSMC_OK ||
         (st = couette_dsmc__same_off(s->off_idx, r.off_idx, 3, "off_idx", msg, len)) != COUETTE_DSMC_OK ||
         (st = couette_dsmc__same_off(s->off_start, r.off_start, 3, "off_start", msg, len)) != COUETTE_DSMC_OK ||
@@ -2523,15 +2623,19 @@ static int couette_dsmc__check_state(couette_dsmc *s, const unsigned char *img, 
 
     /* sampled moments: whole counts summing to N samples over the layers, the y = +L/2
        entry folded away, moments within what particles under the cap can add up to
-       (count, v: count vcap, v v: count vcap^2, |v|^2 v: 3 count vcap^3; twice that
-       for rounding) */
+       (count, v: count vcap; the centred v v and |v|^2 v, with their factors up to 2
+       and 9/2 and |v - u| up to 2 sqrt(3) vcap: 8 count vcap^2 and 192 count vcap^3;
+       diagonals not below rounding of zero); the per-step buffer empty */
+    for (k = 0; k < (M + 1) * COUETTE_DSMC__NSAMP; ++k)
+        if (COUETTE_DSMC__CPTR(s, s->off_step, double)[k] != 0)
+            return couette_dsmc__why(msg, len, COUETTE_DSMC_EFORMAT, "the per-step sample buffer is not empty (entry %d)", k);
     for (b = 0; b < c->batches; ++b)
         for (sp = 1; sp <= 2; ++sp) {
             const double *q = COUETTE_DSMC__CPTR(s, s->off_samp, double) + ((size_t)b * 2 + (sp == 2)) * (M + 1) * COUETTE_DSMC__NSAMP;
             const double want = (double)(sp == 1 ? c->N1 : c->N2) * (double)s->samples[b];
             double tot = 0;
             for (I = 0; I <= M; ++I, q += COUETTE_DSMC__NSAMP) {
-                const double n0 = q[0], b1 = 2 * n0 * vcap, b2 = b1 * vcap, b3 = 3 * b2 * vcap;
+                const double n0 = q[0], b1 = 2 * n0 * vcap, b2 = 4 * b1 * vcap, b3 = 24 * b2 * vcap, z = -1e-12 * b2;
                 if (I == M) {
                     for (k = 0; k < COUETTE_DSMC__NSAMP; ++k)
                         if (q[k] != 0)
@@ -2544,8 +2648,8 @@ static int couette_dsmc__check_state(couette_dsmc *s, const unsigned char *img, 
                                              "sampled count %g of batch %d, species %d, layer %d: not a whole number in [0, %g]", n0, b, sp, I, want);
                 tot += n0;
                 if (!(couette_dsmc__within(q[1], b1) && couette_dsmc__within(q[2], b1) && couette_dsmc__within(q[3], b1) &&
-                      couette_dsmc__within(q[4], b2) && q[4] >= 0 && couette_dsmc__within(q[5], b2) && q[5] >= 0 &&
-                      couette_dsmc__within(q[6], b2) && q[6] >= 0 && couette_dsmc__within(q[7], b2) &&
+                      couette_dsmc__within(q[4], b2) && q[4] >= z && couette_dsmc__within(q[5], b2) && q[5] >= z &&
+                      couette_dsmc__within(q[6], b2) && q[6] >= z && couette_dsmc__within(q[7], b2) &&
                       couette_dsmc__within(q[8], b2) && couette_dsmc__within(q[9], b2) &&
                       couette_dsmc__within(q[10], b3) && couette_dsmc__within(q[11], b3)))
                     return couette_dsmc__why(msg, len, COUETTE_DSMC_EFORMAT,

@@ -214,6 +214,80 @@ static void test_equilibrium(void)
     free(mem);
 }
 
+/* The sampled moments of a step are centred on the step's layer mean with the
+   k-statistic factors (couette_dsmc__centre_step): fed n = 3..6 draws of a skewed
+   law per step (v_x = 5 + Exp(1), v_y = -3 + N(0, 1), v_z = N(0, 2^2)), their sums
+   per particle must estimate the central moments without bias: Var v_x = 1, Var v_z
+   = 4, <|c|^2 c_x> = <c_x^3> = 2, <|c|^2 c_y> = 0 (the third moment with the second's
+   factor n/(n-1) would come out 2 (n-2)/n, 1.05 on average here, without a factor
+   2 (n-1)(n-2)/n^2, 0.82; the second without its factor 24 % low). And the
+   measurement's inverse (couette_dsmc__uncentre) turns one step's centred sums
+   without the factors back into its raw sums. */
+static void test_step_moments(void)
+{
+    couette_dsmc_config c;
+    couette_dsmc *s;
+    void *mem;
+    couette_xoshiro256 g;
+    double dst[2 * COUETTE_DSMC__NSAMP], worst = 0;
+    const long reps = g_quick ? 40000 : 200000;
+    long r;
+    int k;
+    g_group = "sampling";
+    couette_dsmc_config_default(&c);
+    c.N1 = 0; c.N2 = 100; c.layers = 2; c.t_transient = 1; c.t_average = 1;
+    s = make(&c, &mem);
+    if (!s) { CHECK(0, "init"); return; }
+    couette_xoshiro256_seed(&g, 7);
+    memset(dst, 0, sizeof dst);
+    for (r = 0; r < reps; ++r) {
+        double *q = COUETTE_DSMC__PTR(s, s->off_step, double), raw[COUETTE_DSMC__NSAMP], one[2 * COUETTE_DSMC__NSAMP];
+        const int n = 3 + (int)(r % 4);
+        int i;
+        for (i = 0; i < n; ++i) {
+            uint64_t u[4];
+            double e, a, b, x, y, z;
+            couette_xoshiro256_fill(&g, u, 4);
+            e = -log(((u[0] >> 11) + 0.5) / 9007199254740992.0);
+            a = ((u[1] >> 11) + 0.5) / 9007199254740992.0;
+            b = ((u[2] >> 11) + 0.5) / 9007199254740992.0;
+            x = 5.0 + e;
+            y = -3.0 + sqrt(-2.0 * log(a)) * cos(2.0 * M_PI_LOCAL * b);
+            z = 2.0 * sqrt(-2.0 * log(a)) * sin(2.0 * M_PI_LOCAL * b);
+            couette_dsmc__sample_add(q, x, y, z);
+        }
+        if (r < 50) {                       /* the inverse, on this one step */
+            double k2 = n / (n - 1.0), k3 = (double)n * n / ((n - 1.0) * (n - 2.0));
+            memcpy(raw, q, sizeof raw);
+            memset(one, 0, sizeof one);
+            couette_dsmc__centre_step(s, 2, one);
+            for (k = 4; k < 10; ++k) one[k] /= k2;
+            for (k = 10; k < 12; ++k) one[k] /= k3;
+            couette_dsmc__uncentre(one);
+            for (k = 0; k < COUETTE_DSMC__NSAMP; ++k) {
+                double e = fabs(one[k] - raw[k]) / (1.0 + fabs(raw[k]));
+                if (e > worst) worst = e;
+            }
+            memcpy(q, raw, sizeof raw);
+        }
+        couette_dsmc__centre_step(s, 2, dst);
+    }
+    CHECK(worst < 1e-12, "uncentre inverts one step's centring: worst relative error %.2g", worst);
+    for (k = 0; k < COUETTE_DSMC__NSAMP; ++k)
+        if (COUETTE_DSMC__PTR(s, s->off_step, double)[k] != 0) break;
+    CHECK(k == COUETTE_DSMC__NSAMP, "the per-step buffer is left empty");
+    {
+        const double n = dst[0], sx = sqrt(9.0 / n), se = sqrt(265.0 * 2.0 / n);   /* ~ sd of the means */
+        CHECK(fabs(dst[4] / n - 1.0) < 5 * sx, "Var v_x = %.4f (1)", dst[4] / n);
+        CHECK(fabs(dst[6] / n - 4.0) < 5 * 4 * sx, "Var v_z = %.4f (4)", dst[6] / n);
+        CHECK(fabs(dst[7] / n) < 5 * sx, "Cov v_x v_y = %.4f (0)", dst[7] / n);
+        CHECK(fabs(dst[10] / n - 2.0) < 5 * se, "<|c|^2 c_x> = %.4f (2)", dst[10] / n);
+        CHECK(fabs(dst[11] / n) < 5 * se, "<|c|^2 c_y> = %.4f (0)", dst[11] / n);
+        CHECK(dst[1] / n > 5.99 && dst[1] / n < 6.01 && dst[2] / n > -3.01 && dst[2] / n < -2.99, "means %.4f %.4f", dst[1] / n, dst[2] / n);
+    }
+    free(mem);
+}
+
 /* Few particles per layer (50): the layer means of u1 and u2 are noisy, and a naive
    |u1 - u2|^2 in T12 (4.18) heats the impurity by d (T1/(m1 N1) + T2/(m2 N2)), which
    the relaxation amplifies by 1/(2 mu12 mu21): chi - 1 = +2.3 % at mu = 0.2 (measured
@@ -801,11 +875,11 @@ static void test_replicas(void)
 }
 
 /* The error bars hold: 24 (quick: 12) independent runs of a small system whose
-   batches are correlated (batches of 0.5 tau-bar; the relaxation time is 1). For each
+   batches are correlated (batches of 0.25 tau-bar; the relaxation time is 1). For each
    quantity the spread of the values over the runs over the rms of the runs' own errors
    must be ~1, within [0.6, 1.6]: the statistic's own relative spread is ~15 % (20 %),
    so honest errors pass by a margin of 3-4 of those, and the naive batch-means error
-   (the single-batch level of the blocking analysis), 2 times too small for chi here,
+   (the single-batch level of the blocking analysis), 2.4 times too small for chi here,
    fails (checked, 24 runs). With 24 runs also 6 pooled sets of 4 replicas, whose errors
    come from the replicas (bounds [0.4, 2.2]: the spread of 6 values is good to 30 %). */
 static const couette_dsmc_estimate *pick(const couette_dsmc_bulk *b, int q)
@@ -838,7 +912,7 @@ static void test_error_bars(void)
     g_group = "error bars";
     couette_dsmc_config_default(&c);
     c.L = 2; c.U = 5; c.N2 = c.N1 = 2000; c.layers = 20; c.dt = 0.01;
-    c.t_transient = 5; c.t_average = 32; c.batches = 64; c.sample_every = 1;
+    c.t_transient = 5; c.t_average = 16; c.batches = 64; c.sample_every = 1;
     n = couette_dsmc_samples_size(&c);
     blocks = malloc(sizeof(double) * n * R);
     if (!blocks) { CHECK(0, "memory"); return; }
@@ -882,6 +956,7 @@ int main(int argc, char **argv)
     test_walls();
     test_equilibrium();
     test_few_per_layer();
+    test_step_moments();
     test_relaxation_rate();
     test_gas_only_measurement();
     test_haff();

@@ -1,5 +1,5 @@
 /* What the kinetic mode's relaxations conserve, for each COUETTE_DSMC_PAYBACK setting
-   (this file is built three times: the default 3, and -DCOUETTE_DSMC_PAYBACK=2 and 0).
+   (this file is built three times: -DCOUETTE_DSMC_PAYBACK=3 and 2, and the default 0).
    A gas alone in a periodic elastic box (alpha = 1, U = 0: no walls, no cooling) keeps
    its momentum and energy but for the relaxations, which conserve them only on
    average: without a payback both random-walk (about sqrt(relaxations) single-particle
