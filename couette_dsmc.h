@@ -697,7 +697,8 @@ static double couette_dsmc__keep(const couette_dsmc *s, int sp, int I)
    with walls it feeds the slow hydrodynamic modes, whose relaxation times grow as
    L^2: a noise a real gas does not have (measured at L = 20: the run-to-run scatter of
    a, n1/n2 and M1 was 4-7 times what it is with this correction, and larger than any
-   error bar a run of 150 tau-bar can give). Here it is paid back in the next step: a
+   error bar a run of 150 tau-bar can give). With COUETTE_DSMC_PAYBACK 3 (not the
+   default, see there) it is paid back in the next step: a
    relaxed particle carries its realized change relative to the drag map to the layer
    it flies to (couette_dsmc__move_one), this routine subtracts the expected one
    relative to the same map, and the next step's drag map of the layer, v -> u + f (v -
