@@ -2,14 +2,16 @@
 # Which part of the relaxation-noise payback moves the viscosities (issue 12): the
 # shear column of examples/nscan.sh (alpha = 0.9, mu = 2, L = 8, U = 10, replicas) at
 # 25 and 100 particles a layer, with couette-sim built for each COUETTE_DSMC_PAYBACK:
-# 3 (momentum and energy, the default), 2 (the energy only), 0 (none).
+# 3 (momentum and energy), 2 (the energy only), 0 (none, the default since 605f359).
 #
 #   sh examples/payback.sh         about 15 CPU-minutes; table to examples/figures/payback.tsv
 #   PAYBACK_OUT=file CC=clang      elsewhere; another compiler
 #
-# Columns: payback, then those of nscan.sh. The payback = 3 rows are bitwise those of
-# nscan.tsv at the same N (the same program, another build: the SIMD and scalar loops
-# agree bitwise).
+# Columns: payback, then those of nscan.sh. The default's rows (payback 0) are bitwise
+# those of nscan.sh at the same N (the same program, another build: the SIMD and scalar
+# loops agree bitwise). The committed payback.tsv predates 605f359: its moments were
+# taken about the time-averaged flow (validation.md keeps it as the record of that
+# stepper).
 set -eu
 cd "$(dirname "$0")/.."
 CC=${CC:-cc}

@@ -1,7 +1,9 @@
 /* One figure of the kinetic-model stepper, for tests/bench_versions.sh: ns per
    particle-step of the Fig. 3 system (L = 3.25, 163 layers, dt = 0.003) at N
    particles (argv[1], default 4e5), best of 5 repetitions of 2e8/N steps (or argv[2]
-   steps, e.g. for a run under callgrind). Built against whichever couette_dsmc.h
+   steps, e.g. for a run under callgrind; 0 for the default), in the transient (no
+   sampling) or, with argv[3] = "sampling", in the averaging time (the moments
+   sampled every 10 steps, as in the sweep). Built against whichever couette_dsmc.h
    the include path finds first, so that two versions of the header can be timed side
    by side on the same machine. */
 #define _POSIX_C_SOURCE 199309L
@@ -12,6 +14,7 @@
 #include "bench_clock.h"
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 int main(int argc, char **argv)
 {
@@ -23,11 +26,12 @@ int main(int argc, char **argv)
     double best = 1e300;
     int r;
     if (N < 1000) return 2;
-    steps = argc > 2 ? atol(argv[2]) : (long)(2e8 / N);
+    steps = argc > 2 && atol(argv[2]) > 0 ? atol(argv[2]) : (long)(2e8 / N);
     if (steps < 1) return 2;
     couette_dsmc_config_default(&c);
     c.N2 = N / 2; c.N1 = N - N / 2;
     c.t_transient = 1e6; c.t_average = 1; c.batches = 2;
+    if (argc > 3 && !strcmp(argv[3], "sampling")) { c.t_transient = 0; c.t_average = 1e6; }
     bytes = couette_dsmc_memory_size(&c);
     mem = malloc(bytes);
     if (!mem || couette_dsmc_init(mem, bytes, &c, 0, 0, &sim) != COUETTE_DSMC_OK) return 1;

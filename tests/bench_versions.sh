@@ -3,6 +3,7 @@
 # (default 675538e, the last first-order stepper before the issue-12 changes), on this
 # machine, interleaved: old, new, old, new, ... so that a change of load hits both.
 #   sh tests/bench_versions.sh [REV] [N]     prints ns per particle-step, each run and the best
+#   BENCH_SAMPLING=1 sh tests/bench_versions.sh ...   the same on sampling steps (every 10th)
 set -eu
 cd "$(dirname "$0")/.."
 REV=${1:-675538e}
@@ -18,8 +19,10 @@ NATIVE=${NATIVE-$($CC -march=native -E -x c /dev/null >/dev/null 2>&1 && echo -m
 $CC -O3 $NATIVE -std=c99 -I"$T/old" -o "$T/b_old" tests/bench_kinetic.c -lm
 $CC -O3 $NATIVE -std=c99 -I. -o "$T/b_new" tests/bench_kinetic.c -lm
 echo "kinetic stepper, Fig. 3 system, N = $N, ns per particle-step ($CC -O3 $NATIVE)"
+MODE=; [ "${BENCH_SAMPLING:-0}" = 1 ] && MODE=sampling
+[ -z "$MODE" ] || echo "  (in the averaging time: moments sampled every 10th step)"
 for i in 1 2 3; do
-    o=$("$T/b_old"); n=$("$T/b_new")
+    o=$("$T/b_old" "$N" 0 $MODE); n=$("$T/b_new" "$N" 0 $MODE)
     echo "  $REV: $o   this checkout: $n"
     echo "$o $n" >>"$T/all"
 done
