@@ -78,7 +78,8 @@
    scheme in the layers (see couette_dsmc__collide).
 
    MEASUREMENT: after t_transient the layer moments are accumulated every
-   `sample_every` steps into `batches` consecutive batches. couette_dsmc_measure()
+   `sample_every` steps into `batches` consecutive batches (the second and third
+   about each step's layer means, couette_dsmc__centre_step). couette_dsmc_measure()
    takes the bulk (the central fraction of the channel), builds s(y) = int nu2 dy
    from the measured fields, fits u_2x(s) and T_2(s) with polynomials of degree 4
    (as the paper), and gives a = du/ds, gamma = -(1/2m2) d^2T/ds^2 (their means over

@@ -199,10 +199,10 @@ static void test_equilibrium(void)
         }
     }
     /* time-averaged profiles: uniform density and temperature, no flow (the tolerance
-       dates from the stepper without the noise payback, whose momentum random walk,
-       damped by the walls on a slow viscous time, left flows of ~0.01-0.03 v0 in
-       20 tau-bar averages at 1000 particles a layer; tests/test_payback.c checks what
-       the payback conserves) */
+       allows for the momentum random walk of the relaxations, damped by the walls on
+       a slow viscous time, which leaves flows of ~0.01-0.03 v0 in 20 tau-bar averages
+       at 1000 particles a layer; tests/test_payback.c checks what the optional
+       payback conserves) */
     couette_dsmc_profile(s, 2, -1, 1, cell);
     {
         double tol = 0.02 * sqrt(2e5 / c.N2);
