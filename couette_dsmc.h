@@ -52,8 +52,9 @@
        correlated through the shared estimated fields): in shear (alpha = 0.9,
        mu = 2, L = 8, U = 10; examples/nscan.sh) chi +0.90(7), eta +0.84(11), eta1
        +1.94(15), N1 +3.56(18) % at N = 25 per layer, +0.11(6), +0.10(10), +0.25(7),
-       +0.62(22) % at N = 100 (examples/figures/validation.md). Keep N >= 200 per
-       layer, or extrapolate in 1/N;
+       +0.62(22) % at N = 100; at equilibrium between walls the bulk is colder
+       than T_w by about 1/N (-0.4(3) % at 200) (examples/figures/validation.md).
+       Keep N >= 200 per layer, or extrapolate in 1/N;
      * drag (MC2): v -> u_i + exp(-zeta_i2 dt/2)(v - u_i), zeta_i2 from (4.1) with its
        (u_i - u_j)^2 term;
      * free flight y -> y + v_y dt; a particle that reaches a wall is re-emitted by
