@@ -2,7 +2,7 @@
 # make figures: the paper's Figs. 2-11 regenerated from this project's programs.
 #
 #   make figures                    full size: the data committed under examples/figures/
-#                                   (the DSMC sweep takes about 3 core-hours; finished
+#                                   (the DSMC sweep takes about 1.5 core-hours; finished
 #                                   runs are kept and skipped, so it can be resumed)
 #   FIGURES_QUICK=1 make figures    everything at reduced size in a few minutes, into
 #                                   build/figures-quick/ (what CI runs)

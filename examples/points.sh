@@ -5,7 +5,7 @@
 # equals sweep.sh's runs/<tag>.tsv. The paper's 72 points: alpha in {1, 0.9, 0.8},
 # mu in {0.5, 1, 2}, omega = 1, U = 10 at L = 2 ... 20, plus U = 5, 3 at L = 20.
 #
-#   sh examples/points.sh > points.txt                   the full sweep (~3 core-hours)
+#   sh examples/points.sh > points.txt                   the full sweep (~1.5 core-hours)
 #   FIGURES_QUICK=1 sh examples/points.sh > points.txt    the small one (a few minutes)
 #   SWEEP_POINTS="0.9:2:20:10 ..." SWEEP_SEED=S SWEEP_EXTRA="--dt 0.0015"   as for sweep.sh
 #   REPLICAS=R                       R replicas a point, each averaging t_average / R (the

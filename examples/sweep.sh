@@ -16,7 +16,7 @@
 # points.txt --out examples/figures/runs, or sbatch examples/sweep.sbatch), then run
 # this script to collect (every point is skipped as done).
 #
-#   examples/sweep.sh              full size (about 3 core-hours)
+#   examples/sweep.sh              full size (about 1.5 core-hours: 48 min on 2 cores, 2026-12-16)
 #   FIGURES_QUICK=1 examples/sweep.sh   small (a few minutes), into build/figures-quick/
 #   FIGURES_DIR=dir                output directory instead
 #   FIGURES_JOBS=2                 runs in parallel
