@@ -1246,6 +1246,13 @@ static void couette_dsmc__fold(double *a, int M, int width)
    The measurement (couette_dsmc__raw_cells) turns the sums back into raw moments of
    a sample with the time-averaged mean and those central moments.
    --------------------------------------------------------------------------------- */
+/* the symmetric 3x3 matrix of the second-moment slots 4..9 (xx, yy, zz, xy, xz, yz) */
+static void couette_dsmc__sym(const double *q, double S[3][3])
+{
+    S[0][0] = q[4]; S[1][1] = q[5]; S[2][2] = q[6];
+    S[0][1] = S[1][0] = q[7]; S[0][2] = S[2][0] = q[8]; S[1][2] = S[2][1] = q[9];
+}
+
 static void couette_dsmc__centre_step(couette_dsmc *s, int sp, double *dst)
 {
     const int M = s->cfg.layers;
@@ -1264,8 +1271,7 @@ static void couette_dsmc__centre_step(couette_dsmc *s, int sp, double *dst)
             const double *a = acc + COUETTE_DSMC__ACC * I, w = a[0] > 0 ? a[0] : n;
             for (i = 0; i < 3; ++i) u[i] = (a[0] > 0 ? a[1 + i] : q[1 + i]) / w;
         }
-        S[0][0] = q[4]; S[1][1] = q[5]; S[2][2] = q[6];
-        S[0][1] = S[1][0] = q[7]; S[0][2] = S[2][0] = q[8]; S[1][2] = S[2][1] = q[9];
+        couette_dsmc__sym(q, S);
         trS = q[4] + q[5] + q[6];
         uu = u[0] * u[0] + u[1] * u[1] + u[2] * u[2];
         um = u[0] * q[1] + u[1] * q[2] + u[2] * q[3];
@@ -1712,8 +1718,7 @@ static void couette_dsmc__uncentre(double *t)
     const double n = t[0], u[3] = {t[1] / n, t[2] / n, t[3] / n};
     double C[3][3], tr, uu = u[0] * u[0] + u[1] * u[1] + u[2] * u[2];
     int i;
-    C[0][0] = t[4]; C[1][1] = t[5]; C[2][2] = t[6];
-    C[0][1] = C[1][0] = t[7]; C[0][2] = C[2][0] = t[8]; C[1][2] = C[2][1] = t[9];
+    couette_dsmc__sym(t, C);
     tr = t[4] + t[5] + t[6];
     for (i = 0; i < 2; ++i)
         t[10 + i] += u[i] * tr + 2.0 * (C[i][0] * u[0] + C[i][1] * u[1] + C[i][2] * u[2]) + n * uu * u[i];
@@ -2447,7 +2452,7 @@ static int couette_dsmc__check_state(couette_dsmc *s, const unsigned char *img, 
 {
     const couette_dsmc_config *c = &s->cfg;
     const int M = c->layers, boltz = c->model == COUETTE_DSMC_BOLTZMANN;
-    const double h = 0.5 * c->L;
+    const double h = 0.5 * c->L, *q0;
     /* A cap on every velocity component that no run comes near: thermal speeds are
        sqrt(T/m) (at most ~100 v0 even at mu = 1e-4 and a few T_w), the walls move at
        U/2. It is needed because huge but finite velocities overflow the moments (v^2
@@ -2629,8 +2634,8 @@ static int couette_dsmc__check_state(couette_dsmc *s, const unsigned char *img, 
        (count, v: count vcap; the centred v v and |v|^2 v, with their factors up to 2
        and 9/2 and |v - u| up to 2 sqrt(3) vcap: 8 count vcap^2 and 192 count vcap^3;
        diagonals not below rounding of zero); the per-step buffer empty */
-    for (k = 0; k < (M + 1) * COUETTE_DSMC__NSAMP; ++k)
-        if (COUETTE_DSMC__CPTR(s, s->off_step, double)[k] != 0)
+    for (k = 0, q0 = COUETTE_DSMC__CPTR(s, s->off_step, double); k < (M + 1) * COUETTE_DSMC__NSAMP; ++k)
+        if (q0[k] != 0)
             return couette_dsmc__why(msg, len, COUETTE_DSMC_EFORMAT, "the per-step sample buffer is not empty (entry %d)", k);
     for (b = 0; b < c->batches; ++b)
         for (sp = 1; sp <= 2; ++sp) {
