@@ -46,7 +46,11 @@
        estimate from the layer's N particles; its variance (T/(mN) per component) is
        subtracted from the drawn one, which makes the expected energy after
        relaxation exact (otherwise layers of few particles heat spuriously, at a
-       relative rate nu/N, and hot rarefied regions run away). Likewise |u1 - u2|^2
+       relative rate nu/N, and hot rarefied regions run away). For the impurity the
+       whole covariance tensor of its centre u12 is subtracted (in shear the gas
+       mean's noise is anisotropic, Cov u2 = Theta2/N2 with an xy part; see
+       couette_dsmc__draw_factor), so that a relaxed impurity has the model's
+       covariance T12/m1 I about the true centre. Likewise |u1 - u2|^2
        in (4.18) and (4.1) is the unbiased estimate from the two layer means. What
        remains is a bias of the fields of order 1/N (relaxed particles are
        correlated through the shared estimated fields): in shear (alpha = 0.9,
@@ -95,8 +99,9 @@
 #include <stdint.h>
 
 #define COUETTE_DSMC_VERSION_STRING "0.1.0"
-#define COUETTE_DSMC_FORMAT_VERSION 3   /* checkpoint layout (2: relaxation debt, fixed-point clock;
-                                           3: sampled second and third moments per step, centred) */
+#define COUETTE_DSMC_FORMAT_VERSION 4   /* checkpoint layout (2: relaxation debt, fixed-point clock;
+                                           3: sampled second and third moments per step, centred;
+                                           4: per-step v_x^2, v_y^2, v_x v_y, impurity draw tensor) */
 
 #ifndef COUETTE_DSMC_DEF
 #ifdef COUETTE_DSMC_STATIC
@@ -369,7 +374,7 @@ COUETTE_DSMC_DEF void couette_xoshiro256_fill(void *g, uint64_t *buf, size_t n);
 #define COUETTE_DSMC__MAGIC 0x434d53444554544fULL   /* "OTTEDSMC" */
 #define COUETTE_DSMC__NRNG 1024
 #define COUETTE_DSMC__NSAMP 12               /* sampled moments per layer */
-#define COUETTE_DSMC__ACC 8                  /* per-step moments n, v, v^2 per layer (padded) */
+#define COUETTE_DSMC__ACC 8                  /* per-step moments per layer: n, v [3], v^2, v_x^2, v_y^2, v_x v_y */
 #define COUETTE_DSMC__DEBT 8                 /* a layer's relaxation noise, momentum [3] and energy,
                                                 and its map's correction, f s (0: none), delta [3] */
 #define COUETTE_DSMC__ALIGN 64
@@ -390,8 +395,10 @@ typedef struct {               /* read for every particle: 40 bytes */
     uint64_t lam;              /* relaxation hazard nu_i dt, fixed point (COUETTE_DSMC__HZ) */
 } couette_dsmc__lay;
 typedef struct {               /* read at relaxations only */
-    double rx, ry, rz, sr;     /* reference Maxwellian: centre u_i2, sqrt(T_i2/m_i) */
+    double rx, ry, rz, sr;     /* reference Maxwellian: centre u_i2, sqrt(T_i2/m_i) (xx factor) */
     double ux, uy, uz, fh;     /* u_i and exp(-zeta_i2 dt/4): the drag over half a step */
+    double sxy, syy, szz;      /* the rest of the draw's Cholesky factor (sxy = 0, syy = szz = sr:
+                                  isotropic), see couette_dsmc__draw_factor */
 } couette_dsmc__ref;
 
 /* The whole state; followed, in the same memory block, by the arrays at the given
@@ -763,7 +770,8 @@ static void couette_dsmc__correct(couette_dsmc *s, int sp, int pay)
         ev[0] = R[I].ux + R[I].fh * (R[I].rx - R[I].ux);
         ev[1] = R[I].uy + R[I].fh * (R[I].ry - R[I].uy);
         ev[2] = R[I].uz + R[I].fh * (R[I].rz - R[I].uz);
-        ev2 = ev[0] * ev[0] + ev[1] * ev[1] + ev[2] * ev[2] + d * R[I].fh * R[I].fh * R[I].sr * R[I].sr;
+        ev2 = ev[0] * ev[0] + ev[1] * ev[1] + ev[2] * ev[2] +
+              R[I].fh * R[I].fh * (R[I].sr * R[I].sr + R[I].sxy * R[I].sxy + R[I].syy * R[I].syy + (d == 3) * R[I].szz * R[I].szz);
         sv2 = f * f * a[4] + 2.0 * f * (g[0] * a[1] + g[1] * a[2] + g[2] * a[3]) + N * (g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
         for (j = 0; j < 3; ++j) q[j] -= p * m * (N * ev[j] - (f * a[1 + j] + N * g[j]));
         q[3] -= p * 0.5 * m * (N * ev2 - sv2);
@@ -780,6 +788,57 @@ static void couette_dsmc__fields(couette_dsmc *s)
     if (s->cfg.model != COUETTE_DSMC_KINETIC) return;
     couette_dsmc__correct(s, 2, 1);
     if (s->cfg.N1) couette_dsmc__correct(s, 1, 1);
+}
+
+/* The covariance of the layer mean of species sp, cov[xx, yy, zz, xy] = Theta_ab /
+   (m N) with Theta_ab = m (S_ab - N u_a u_b)/(N - 1) its temperature tensor (0 for N
+   < 2: the fields fall back to the gas's, known to the draw as exact). */
+static void couette_dsmc__mean_cov(const couette_dsmc *s, int sp, int I, double cov[4])
+{
+    const double *a = COUETTE_DSMC__CPTR(s, s->off_acc[sp], double) + COUETTE_DSMC__ACC * I;
+    double N = a[0], ux, uy, uz, w;
+    cov[0] = cov[1] = cov[2] = cov[3] = 0.0;
+    if (!(N >= 2)) return;
+    ux = a[1] / N; uy = a[2] / N; uz = a[3] / N; w = 1.0 / (N * (N - 1));
+    cov[0] = (a[5] - N * ux * ux) * w;
+    cov[1] = (a[6] - N * uy * uy) * w;
+    cov[2] = s->cfg.d == 3 ? (a[4] - a[5] - a[6] - N * uz * uz) * w : 0.0;
+    cov[3] = (a[7] - N * ux * uy) * w;
+}
+
+/* The impurity's relaxation draw about the estimated centre u12 = (mu u1 + u2)/(1+mu):
+   the centre's own noise, of covariance C = (mu^2 Cov u1 + Cov u2)/(1+mu)^2, adds to
+   the draw's, so the draw's covariance is T12/mu I - C and a relaxed impurity's
+   velocity has covariance T12/mu I about the layer's true centre, as in the model. In
+   shear C is anisotropic (Cov u2 = Theta2/N2: xx != yy, xy = P2xy/(n2 N2) != 0):
+   taking off only its trace/d in every direction (the previous stepper) left a
+   traceless O(1/N) part in the impurity's target, measured as N1 +3.6 % and eta1 +1.9 %
+   at 25 particles a layer (alpha 0.9, mu 2, L 8, U 10; tensor: -0.5 % and -0.7 %, see
+   examples/figures/validation.md). The xz and yz parts vanish by symmetry and are
+   not taken off. Cholesky factor of the 2x2 (x, y) block and the zz part; the diagonal
+   floored at 1e-12 and the xy correlation held below 0.999 (a layer too cold for its
+   centre's noise: at a few particles a layer the estimated C can be of order T12/mu). */
+static void couette_dsmc__draw_factor(const couette_dsmc *s, int I, double T12, couette_dsmc__ref *R)
+{
+    double c1[4], c2[4], C[4], mu = s->cfg.mu, mp2 = (1.0 + mu) * (1.0 + mu), sxx, syy, szz, sxy, cmax;
+    int j;
+    couette_dsmc__mean_cov(s, 1, I, c1);
+    couette_dsmc__mean_cov(s, 2, I, c2);
+    for (j = 0; j < 4; ++j) C[j] = (mu * mu * c1[j] + c2[j]) / mp2;
+    sxx = T12 / mu - C[0];
+    if (!(sxx > 1e-12)) sxx = 1e-12;
+    syy = T12 / mu - C[1];
+    if (!(syy > 1e-12)) syy = 1e-12;
+    cmax = 0.999 * COUETTE_DSMC_SQRT(sxx * syy);
+    sxy = -C[3];
+    if (sxy > cmax) sxy = cmax;
+    if (sxy < -cmax) sxy = -cmax;
+    R->sr = COUETTE_DSMC_SQRT(sxx);
+    R->sxy = sxy / R->sr;
+    R->syy = COUETTE_DSMC_SQRT(syy - R->sxy * R->sxy);
+    szz = T12 / mu - C[2];
+    if (!(szz > 1e-12)) szz = 1e-12;
+    R->szz = s->cfg.d == 3 ? COUETTE_DSMC_SQRT(szz) : 0.0;
 }
 
 static void couette_dsmc__model_fields(couette_dsmc *s)
@@ -828,6 +887,7 @@ static void couette_dsmc__model_fields(couette_dsmc *s)
            component) is taken off the draw, so that relaxation conserves the expected
            energy exactly; without this it heats at a relative rate nu2/N2 per layer */
         gr[I].sr = COUETTE_DSMC_SQRT(T2 * couette_dsmc__keep(s, 2, I));   /* m2 = 1 */
+        gr[I].sxy = 0.0; gr[I].syy = gr[I].szz = gr[I].sr;
         if (c->N1 == 0) continue;
         couette_dsmc__moments(s, 1, I, &n1, u1, &T1);
         if (T1 < 0) { u1[0] = u2[0]; u1[1] = u2[1]; u1[2] = u2[2]; T1 = T2; }
@@ -850,14 +910,8 @@ static void couette_dsmc__model_fields(couette_dsmc *s)
         ir[I].rx = (mu * u1[0] + u2[0]) / (1.0 + mu);
         ir[I].ry = (mu * u1[1] + u2[1]) / (1.0 + mu);
         ir[I].rz = (mu * u1[2] + u2[2]) / (1.0 + mu);
-        {
-            double T12 = T1 + 2.0 * mu / mp2 * (T2 - T1 + du2 / (2.0 * d) * (1.0 + (T2 - T1) / (T1 / mu + T2)));
-            /* variance of the estimated centre u12 = (mu u1 + u2)/(1+mu), per component */
-            double vc = (mu * T1 * couette_dsmc__inv_count(s, 1, I) + T2 * couette_dsmc__inv_count(s, 2, I)) / mp2;
-            double sr2 = T12 / mu - vc;
-            if (!(sr2 > 1e-12)) sr2 = 1e-12;
-            ir[I].sr = COUETTE_DSMC_SQRT(sr2);
-        }
+        couette_dsmc__draw_factor(s, I, T1 + 2.0 * mu / mp2 * (T2 - T1 + du2 / (2.0 * d) * (1.0 + (T2 - T1) / (T1 / mu + T2))),
+                                  ir + I);
         (void)n1;
     }
     g[c->layers] = g[c->layers - 1];            /* y = +L/2 exactly falls into layer M */
@@ -947,9 +1001,10 @@ static COUETTE_DSMC__COLD void couette_dsmc__relax(couette_dsmc *s, int sp, int 
     const couette_dsmc__ref *R = COUETTE_DSMC__PTR(s, s->off_ref[sp], couette_dsmc__ref) + I;
     const couette_dsmc__lay *F = COUETTE_DSMC__PTR(s, s->off_lay[sp], couette_dsmc__lay) + I;
     double m = s->m[sp], ox = F->f * *x + F->gx, oy = F->f * *v + F->gy, oz = F->f * *w + F->gz;
-    *x = R->ux + R->fh * (R->rx + R->sr * couette_dsmc__normal(s) - R->ux);
-    *v = R->uy + R->fh * (R->ry + R->sr * couette_dsmc__normal(s) - R->uy);
-    if (s->cfg.d == 3) *w = R->uz + R->fh * (R->rz + R->sr * couette_dsmc__normal(s) - R->uz);
+    const double n1 = couette_dsmc__normal(s), n2 = couette_dsmc__normal(s);
+    *x = R->ux + R->fh * (R->rx + R->sr * n1 - R->ux);
+    *v = R->uy + R->fh * (R->ry + (R->sxy * n1 + R->syy * n2) - R->uy);
+    if (s->cfg.d == 3) *w = R->uz + R->fh * (R->rz + R->szz * couette_dsmc__normal(s) - R->uz);
     /* the change against the drag map the particle would otherwise have had */
     q[0] = m * (*x - ox); q[1] = m * (*v - oy); q[2] = m * (*w - oz);
     q[3] = 0.5 * m * ((*x * *x + *v * *v + *w * *w) - (ox * ox + oy * oy + oz * oz));
@@ -1172,17 +1227,20 @@ static COUETTE_DSMC__HOT_INLINE void couette_dsmc__tally(couette_dsmc__pass_ctx 
     const __m128d one = _mm_set1_pd(1.0);
     for (; k + 1 < k1; k += 2) {      /* lanes as in couette_dsmc__move_two */
         const __m128d x = _mm_loadu_pd(P->VX + k), v = _mm_loadu_pd(P->VY + k), w = _mm_loadu_pd(P->VZ + k);
-        const __m128d q = _mm_add_pd(_mm_add_pd(_mm_mul_pd(x, x), _mm_mul_pd(v, v)), _mm_mul_pd(w, w));
+        const __m128d xx = _mm_mul_pd(x, x), vv = _mm_mul_pd(v, v), xv = _mm_mul_pd(x, v);
+        const __m128d q = _mm_add_pd(_mm_add_pd(xx, vv), _mm_mul_pd(w, w));
         const __m128i J = _mm_cvttpd_epi32(_mm_mul_pd(_mm_add_pd(_mm_loadu_pd(P->Y + k), P->H2), P->INV2));
         const uint32_t J0 = (uint32_t)_mm_cvtsi128_si32(J), J1 = (uint32_t)_mm_cvtsi128_si32(_mm_shuffle_epi32(J, 1));
         double *a = P->acc + COUETTE_DSMC__ACC * J0;
         _mm_storeu_pd(a, _mm_add_pd(_mm_loadu_pd(a), _mm_unpacklo_pd(one, x)));
         _mm_storeu_pd(a + 2, _mm_add_pd(_mm_loadu_pd(a + 2), _mm_unpacklo_pd(v, w)));
-        _mm_store_sd(a + 4, _mm_add_sd(_mm_load_sd(a + 4), q));
+        _mm_storeu_pd(a + 4, _mm_add_pd(_mm_loadu_pd(a + 4), _mm_unpacklo_pd(q, xx)));
+        _mm_storeu_pd(a + 6, _mm_add_pd(_mm_loadu_pd(a + 6), _mm_unpacklo_pd(vv, xv)));
         a = P->acc + COUETTE_DSMC__ACC * J1;            /* after J0's: J1 may be J0 */
         _mm_storeu_pd(a, _mm_add_pd(_mm_loadu_pd(a), _mm_unpackhi_pd(one, x)));
         _mm_storeu_pd(a + 2, _mm_add_pd(_mm_loadu_pd(a + 2), _mm_unpackhi_pd(v, w)));
-        _mm_store_sd(a + 4, _mm_add_sd(_mm_load_sd(a + 4), _mm_unpackhi_pd(q, q)));
+        _mm_storeu_pd(a + 4, _mm_add_pd(_mm_loadu_pd(a + 4), _mm_unpackhi_pd(q, xx)));
+        _mm_storeu_pd(a + 6, _mm_add_pd(_mm_loadu_pd(a + 6), _mm_unpackhi_pd(vv, xv)));
         if (sampling) {
             couette_dsmc__sample_mid(P, k, wb, &wc);
             couette_dsmc__sample_mid(P, k + 1, wb, &wc);
@@ -1194,6 +1252,7 @@ static COUETTE_DSMC__HOT_INLINE void couette_dsmc__tally(couette_dsmc__pass_ctx 
         const int J = (int)((P->Y[k] + h) * inv_dy);
         double *a = P->acc + COUETTE_DSMC__ACC * J;
         a[0] += 1.0; a[1] += x; a[2] += v; a[3] += w; a[4] += x * x + v * v + w * w;
+        a[5] += x * x; a[6] += v * v; a[7] += x * v;
         if (sampling) couette_dsmc__sample_mid(P, k, wb, &wc);
     }
 }
@@ -1368,6 +1427,7 @@ static void couette_dsmc__accumulate(couette_dsmc *s, int sp)
         double *a = acc + COUETTE_DSMC__ACC * couette_dsmc__layer(s, Y[k]), w = c->d == 3 ? VZ[k] : 0.0;
         a[0] += 1; a[1] += VX[k]; a[2] += VY[k]; a[3] += w;
         a[4] += VX[k] * VX[k] + VY[k] * VY[k] + w * w;
+        a[5] += VX[k] * VX[k]; a[6] += VY[k] * VY[k]; a[7] += VX[k] * VY[k];
     }
 }
 
@@ -2694,9 +2754,10 @@ static int couette_dsmc__check_state(couette_dsmc *s, const unsigned char *img, 
                 return couette_dsmc__why(msg, len, COUETTE_DSMC_EFORMAT,
                                          "per-step count of species %d, layer %d, is %g, the particles give %g", sp, I, a[0], acc[COUETTE_DSMC__ACC * I]);
             if (!(couette_dsmc__within(a[1], b1) && couette_dsmc__within(a[2], b1) && couette_dsmc__within(a[3], b1) &&
-                  couette_dsmc__within(a[4], b2) && a[4] >= 0 && a[5] == 0 && a[6] == 0 && a[7] == 0))
+                  couette_dsmc__within(a[4], b2) && a[4] >= 0 && couette_dsmc__within(a[5], b2) && a[5] >= 0 &&
+                  couette_dsmc__within(a[6], b2) && a[6] >= 0 && couette_dsmc__within(a[7], b2)))
                 return couette_dsmc__why(msg, len, COUETTE_DSMC_EFORMAT,
-                                         "per-step moments of species %d, layer %d: not finite, beyond the cap or misplaced", sp, I);
+                                         "per-step moments of species %d, layer %d: not finite or beyond the cap", sp, I);
         }
         COUETTE_DSMC_MEMCPY(acc, ia, (size_t)(M + 1) * row);     /* the image's (stale) moments back */
     }

@@ -288,6 +288,85 @@ static void test_step_moments(void)
     free(mem);
 }
 
+/* three standard normal deviates (Box-Muller; the fourth is dropped) */
+static void normals3(couette_xoshiro256 *g, double e[3])
+{
+    uint64_t u[4];
+    double r1, r2;
+    couette_xoshiro256_fill(g, u, 4);
+    r1 = sqrt(-2.0 * log(((u[0] >> 11) + 0.5) / 9007199254740992.0));
+    r2 = sqrt(-2.0 * log(((u[2] >> 11) + 0.5) / 9007199254740992.0));
+    e[0] = r1 * cos(2.0 * M_PI_LOCAL * ((u[1] >> 11) + 0.5) / 9007199254740992.0);
+    e[1] = r1 * sin(2.0 * M_PI_LOCAL * ((u[1] >> 11) + 0.5) / 9007199254740992.0);
+    e[2] = r2 * cos(2.0 * M_PI_LOCAL * ((u[3] >> 11) + 0.5) / 9007199254740992.0);
+}
+
+/* The impurity's relaxation draw about the estimated centre (couette_dsmc__draw_factor):
+   a layer of 5 gas particles and 4 impurities (mu = 2) from anisotropic Gaussians
+   with a shear-like xy part; the draw u12-hat + L xi must have covariance T12/mu I
+   about the true centre in every component, the centre's noise included. Taking off
+   only the trace of the centre's covariance, as the stepper used to, leaves its xy
+   part (0.030 here against T12/mu = 0.5) and xx - yy (0.024), over 4 tolerances. */
+static void test_draw_factor(void)
+{
+    couette_dsmc_config c;
+    couette_dsmc *s;
+    void *mem;
+    couette_xoshiro256 g;
+    const double mu = 2.0, T12 = 1.0, U1[3] = {0.7, -0.2, 0.1}, U2[3] = {0.3, 0.4, -0.1};
+    /* velocity covariances: gas Theta2 (m2 = 1), impurity Theta1/mu; xx, yy, zz, xy */
+    const double V2[4] = {1.5, 0.7, 0.8, 0.6}, V1[4] = {0.9 / mu, 0.5 / mu, 0.6 / mu, 0.3 / mu};
+    const long reps = g_quick ? 400000 : 1600000;
+    double S[4] = {0, 0, 0, 0}, C[4], tol;
+    long r;
+    int k;
+    g_group = "relaxation";
+    couette_dsmc_config_default(&c);
+    c.d = 3; c.mu = mu; c.N1 = 100; c.N2 = 100; c.layers = 2; c.t_transient = 1; c.t_average = 1;
+    s = make(&c, &mem);
+    if (!s) { CHECK(0, "init"); return; }
+    couette_xoshiro256_seed(&g, 11);
+    for (r = 0; r < reps; ++r) {
+        couette_dsmc__ref R;
+        double xi[3], u12[3], D[3], mean[2][3];
+        int sp;
+        for (sp = 1; sp <= 2; ++sp) {
+            double *a = COUETTE_DSMC__PTR(s, s->off_acc[sp], double);
+            const double *V = sp == 1 ? V1 : V2, *U = sp == 1 ? U1 : U2;
+            const double lxx = sqrt(V[0]), lxy = V[3] / lxx, lyy = sqrt(V[1] - lxy * lxy), lzz = sqrt(V[2]);
+            const int n = sp == 1 ? 4 : 5;
+            int i;
+            for (k = 0; k < COUETTE_DSMC__ACC; ++k) a[k] = 0.0;
+            for (i = 0; i < n; ++i) {
+                double e[3], x, y, z;
+                normals3(&g, e);
+                x = U[0] + lxx * e[0]; y = U[1] + lxy * e[0] + lyy * e[1]; z = U[2] + lzz * e[2];
+                a[0] += 1; a[1] += x; a[2] += y; a[3] += z; a[4] += x * x + y * y + z * z;
+                a[5] += x * x; a[6] += y * y; a[7] += x * y;
+            }
+            for (k = 0; k < 3; ++k) mean[sp - 1][k] = a[1 + k] / n;
+        }
+        for (k = 0; k < 3; ++k) u12[k] = (mu * mean[0][k] + mean[1][k]) / (1.0 + mu) - (mu * U1[k] + U2[k]) / (1.0 + mu);
+        couette_dsmc__draw_factor(s, 0, T12, &R);
+        normals3(&g, xi);
+        D[0] = u12[0] + R.sr * xi[0];
+        D[1] = u12[1] + R.sxy * xi[0] + R.syy * xi[1];
+        D[2] = u12[2] + R.szz * xi[2];
+        S[0] += D[0] * D[0]; S[1] += D[1] * D[1]; S[2] += D[2] * D[2]; S[3] += D[0] * D[1];
+    }
+    for (k = 0; k < 4; ++k) {
+        S[k] /= reps;
+        C[k] = (mu * mu * V1[k] / 4 + V2[k] / 5) / ((1 + mu) * (1 + mu));   /* the centre's covariance */
+    }
+    tol = 5.0 * sqrt(2.0 / reps) * T12 / mu;
+    CHECK(fabs(S[0] - T12 / mu) < tol && fabs(S[1] - T12 / mu) < tol && fabs(S[2] - T12 / mu) < tol && fabs(S[3]) < tol,
+          "draw covariance about the true centre xx %.4f yy %.4f zz %.4f xy %.4f (T12/mu = %.3f, tolerance %.4f)", S[0], S[1],
+          S[2], S[3], T12 / mu, tol);
+    CHECK(fabs(C[3]) > 4 * tol && fabs(C[0] - (C[0] + C[1] + C[2]) / 3) > 4 * tol,
+          "the isotropic compensation would miss by xy %.4f, xx %.4f (> 4 tolerances)", C[3], C[0] - (C[0] + C[1] + C[2]) / 3);
+    free(mem);
+}
+
 /* Few particles per layer (50): the layer means of u1 and u2 are noisy, and a naive
    |u1 - u2|^2 in T12 (4.18) heats the impurity by d (T1/(m1 N1) + T2/(m2 N2)), which
    the relaxation amplifies by 1/(2 mu12 mu21): chi - 1 = +2.3 % at mu = 0.2 (measured
@@ -957,6 +1036,7 @@ int main(int argc, char **argv)
     test_equilibrium();
     test_few_per_layer();
     test_step_moments();
+    test_draw_factor();
     test_relaxation_rate();
     test_gas_only_measurement();
     test_haff();
