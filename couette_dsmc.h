@@ -328,6 +328,16 @@ COUETTE_DSMC_DEF void couette_xoshiro256_fill(void *g, uint64_t *buf, size_t n);
 #else
 #define COUETTE_DSMC__WIDE 0
 #endif
+/* the tally takes 8 particles at a time where the build targets AVX-512F (each
+   particle's 8 moments one 64-byte row of its layer: one load, add and store a
+   particle after an 8 x 8 transpose, instead of four SSE2 pairs); not opt-in like
+   the wide moves: it was measured faster (see couette_dsmc__tally) */
+#if COUETTE_DSMC__SSE2 && defined(__AVX512F__)
+#define COUETTE_DSMC__TALLY8 1
+#include <immintrin.h>
+#else
+#define COUETTE_DSMC__TALLY8 0
+#endif
 /* a * b + c must stay two roundings (the lanes do them apart): clang contracts them
    into a fused multiply-add by default where the target has one */
 #if defined(__clang__)
@@ -1223,6 +1233,38 @@ static COUETTE_DSMC__HOT_INLINE void couette_dsmc__tally(couette_dsmc__pass_ctx 
     const int wb = (int)((k0 / COUETTE_DSMC__BLOCK) & 1);
     int wc = 0;
     long k = k0;
+#if COUETTE_DSMC__TALLY8
+    for (; k1 - k >= 8; k += 8) {     /* the rows (1, v, |v|^2, vx^2, vy^2, vx vy) by a transpose */
+        const __m512d x = _mm512_loadu_pd(P->VX + k), v = _mm512_loadu_pd(P->VY + k), w = _mm512_loadu_pd(P->VZ + k);
+        const __m512d xx = _mm512_mul_pd(x, x), vv = _mm512_mul_pd(v, v), xv = _mm512_mul_pd(x, v);
+        const __m512d q = _mm512_add_pd(_mm512_add_pd(xx, vv), _mm512_mul_pd(w, w)), one = _mm512_set1_pd(1.0);
+        const __m512i iA = _mm512_set_epi64(13, 12, 5, 4, 9, 8, 1, 0), iB = _mm512_set_epi64(15, 14, 7, 6, 11, 10, 3, 2);
+        const __m512d t0 = _mm512_unpacklo_pd(one, x), t1 = _mm512_unpackhi_pd(one, x);
+        const __m512d t2 = _mm512_unpacklo_pd(v, w), t3 = _mm512_unpackhi_pd(v, w);
+        const __m512d t4 = _mm512_unpacklo_pd(q, xx), t5 = _mm512_unpackhi_pd(q, xx);
+        const __m512d t6 = _mm512_unpacklo_pd(vv, xv), t7 = _mm512_unpackhi_pd(vv, xv);
+        __m512d u[4], r[4], c[8];
+        int32_t J[8];
+        int i;
+        u[0] = _mm512_permutex2var_pd(t0, iA, t2); u[1] = _mm512_permutex2var_pd(t1, iA, t3);   /* particles 0|4, 1|5 */
+        u[2] = _mm512_permutex2var_pd(t0, iB, t2); u[3] = _mm512_permutex2var_pd(t1, iB, t3);   /* 2|6, 3|7 */
+        r[0] = _mm512_permutex2var_pd(t4, iA, t6); r[1] = _mm512_permutex2var_pd(t5, iA, t7);
+        r[2] = _mm512_permutex2var_pd(t4, iB, t6); r[3] = _mm512_permutex2var_pd(t5, iB, t7);
+        for (i = 0; i < 4; ++i) {
+            c[i] = _mm512_shuffle_f64x2(u[i], r[i], 0x44);
+            c[i + 4] = _mm512_shuffle_f64x2(u[i], r[i], 0xee);
+        }
+        _mm256_storeu_si256((__m256i *)(void *)J,
+                            _mm512_cvttpd_epi32(_mm512_mul_pd(_mm512_add_pd(_mm512_loadu_pd(P->Y + k), _mm512_set1_pd(h)),
+                                                              _mm512_set1_pd(inv_dy))));
+        for (i = 0; i < 8; ++i) {        /* in particle order: a layer's sums as the scalar loop's */
+            double *a = P->acc + COUETTE_DSMC__ACC * (uint32_t)J[i];
+            _mm512_storeu_pd(a, _mm512_add_pd(_mm512_loadu_pd(a), c[i]));
+        }
+        if (sampling)
+            for (i = 0; i < 8; ++i) couette_dsmc__sample_mid(P, k + i, wb, &wc);
+    }
+#endif
 #if COUETTE_DSMC__SSE2
     const __m128d one = _mm_set1_pd(1.0);
     for (; k + 1 < k1; k += 2) {      /* lanes as in couette_dsmc__move_two */
@@ -1247,7 +1289,7 @@ static COUETTE_DSMC__HOT_INLINE void couette_dsmc__tally(couette_dsmc__pass_ctx 
         }
     }
 #endif
-    for (; k < k1; ++k) {
+    for (; k1 - k > 0; ++k) {        /* (k < k1 made gcc 12 warn of a loop it had proven empty) */
         const double x = P->VX[k], v = P->VY[k], w = P->VZ[k];
         const int J = (int)((P->Y[k] + h) * inv_dy);
         double *a = P->acc + COUETTE_DSMC__ACC * J;
@@ -2755,7 +2797,8 @@ static int couette_dsmc__check_state(couette_dsmc *s, const unsigned char *img, 
                                          "per-step count of species %d, layer %d, is %g, the particles give %g", sp, I, a[0], acc[COUETTE_DSMC__ACC * I]);
             if (!(couette_dsmc__within(a[1], b1) && couette_dsmc__within(a[2], b1) && couette_dsmc__within(a[3], b1) &&
                   couette_dsmc__within(a[4], b2) && a[4] >= 0 && couette_dsmc__within(a[5], b2) && a[5] >= 0 &&
-                  couette_dsmc__within(a[6], b2) && a[6] >= 0 && couette_dsmc__within(a[7], b2)))
+                  couette_dsmc__within(a[6], b2) && a[6] >= 0 && a[5] + a[6] <= a[4] * (1 + 1e-9) &&
+                  COUETTE_DSMC_FABS(a[7]) <= 0.5 * (a[5] + a[6]) * (1 + 1e-9)))
                 return couette_dsmc__why(msg, len, COUETTE_DSMC_EFORMAT,
                                          "per-step moments of species %d, layer %d: not finite or beyond the cap", sp, I);
         }

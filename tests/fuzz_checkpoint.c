@@ -224,7 +224,7 @@ E(e_samp_huge, COUETTE_DSMC__PTR(s, s->off_samp, double)[10] = 1e300)
 E(e_samp_top, COUETTE_DSMC__PTR(s, s->off_samp, double)[(size_t)s->cfg.layers * COUETTE_DSMC__NSAMP + 2] = 1.0)
 E(e_acc, COUETTE_DSMC__PTR(s, s->off_acc[2], double)[COUETTE_DSMC__ACC * 2 + 1] *= 1 + 1e-12)
 E(e_acc_count, COUETTE_DSMC__PTR(s, s->off_acc[2], double)[COUETTE_DSMC__ACC * 2] += 1)
-E(e_acc_pad, COUETTE_DSMC__PTR(s, s->off_acc[1], double)[COUETTE_DSMC__ACC * 1 + 6] = 1.0)
+E(e_acc_xx, { double *a = COUETTE_DSMC__PTR(s, s->off_acc[1], double) + COUETTE_DSMC__ACC * 1; a[5] = a[4] + 1.0; })
 E(e_lay, COUETTE_DSMC__PTR(s, s->off_lay[2], couette_dsmc__lay)[1].f = 0.9)
 E(e_lay_top, COUETTE_DSMC__PTR(s, s->off_lay[1], couette_dsmc__lay)[s->cfg.layers].lam = 12345)
 E(e_ref, COUETTE_DSMC__PTR(s, s->off_ref[2], couette_dsmc__ref)[0].sr += 1e-9)
@@ -296,7 +296,7 @@ static const target g_targets[] = {
     {"per-step moment", e_acc, COUETTE_DSMC_KINETIC, ANY, 3, "per-step moments of species 2, layer 2"},
     {"per-step moment at step 0", e_acc, ANY, ANY, 0, "per-step moments of species 2, layer 2"},
     {"per-step count", e_acc_count, ANY, ANY, 3, "species 2, layer 2"},
-    {"per-step moments' padding", e_acc_pad, ANY, ANY, 3, "per-step moments of species 1"},
+    {"per-step sum of v_x^2 above that of v^2", e_acc_xx, ANY, ANY, 3, "per-step moments of species 1"},
     {"layer field", e_lay, ANY, ANY, 3, "fields of species 2, layer 1"},
     {"layer field at y = +L/2", e_lay_top, ANY, ANY, 3, "fields of species 1"},
     {"reference field", e_ref, ANY, ANY, 3, "fields of species 2, layer 0"},

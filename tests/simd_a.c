@@ -36,6 +36,7 @@ int main(void)
         return 0;
     }
 #endif
+    printf("   tally: %s\n", COUETTE_DSMC__TALLY8 ? "AVX-512 (8 particles a transpose) vs scalar" : COUETTE_DSMC__SSE2 ? "SSE2 pairs vs scalar" : "scalar");
     printf("   particle loop: %s\n", COUETTE_DSMC__WIDE == 8 ? "AVX-512 (8 lanes) and SSE2 pairs vs scalar" : COUETTE_DSMC__WIDE == 4 ? "AVX2 (4 lanes) and SSE2 pairs vs scalar" : COUETTE_DSMC__SSE2 ? "SSE2 pairs vs scalar" :
            "scalar in both (this build has no SSE2 path: the comparison is trivial)");
     couette_dsmc_config_default(&c);

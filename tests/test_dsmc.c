@@ -141,6 +141,47 @@ static void test_walls(void)
     free(mem);
 }
 
+/* The mean temperature at equilibrium between walls at T_w, from R independent runs
+   (their scatter is the error). Relaxations resample velocities without conserving
+   energy exactly, so each run's energy random-walks between wall contacts, on a time
+   longer than any batch: measured, six seeds of the system of test_equilibrium at
+   1000 a layer gave bulk T2 0.975 ... 1.010 over 20 tau-bar, while the spread of
+   one run's six batch means claimed +-0.2 %. So only the scatter of runs is an
+   honest error here. The bulk's known O(1/N) coldness (~ -0.4 % at 200 a layer,
+   examples/figures/validation.md) is below what this resolves. */
+static void test_equilibrium_temperature(void)
+{
+    const int R = g_quick ? 8 : 16;
+    double sum[3] = {0, 0, 0}, sum2[3] = {0, 0, 0};
+    int r, sp;
+    g_group = "equilibrium";
+    for (r = 0; r < R; ++r) {
+        couette_dsmc_config c;
+        couette_dsmc *s;
+        couette_dsmc_cell cell[20];
+        void *mem;
+        int I;
+        couette_dsmc_config_default(&c);
+        c.alpha22 = c.alpha12 = 1.0; c.U = 0.0; c.L = 5.0; c.layers = 20; c.mu = 3.0;
+        c.N2 = c.N1 = 4000;
+        c.t_transient = 10.0; c.t_average = 20.0; c.batches = 2; c.dt = 0.01; c.seed = 1000 + (uint64_t)r;
+        s = make(&c, &mem);
+        if (!s) { CHECK(0, "init"); return; }
+        run_all(s);
+        for (sp = 1; sp <= 2; ++sp) {
+            double t = 0, n = 0;
+            couette_dsmc_profile(s, sp, -1, 1, cell);
+            for (I = 0; I < c.layers; ++I) { t += cell[I].n * cell[I].T; n += cell[I].n; }
+            sum[sp] += t / n; sum2[sp] += (t / n) * (t / n);
+        }
+        free(mem);
+    }
+    for (sp = 1; sp <= 2; ++sp) {
+        const double mean = sum[sp] / R, err = sqrt((sum2[sp] - R * mean * mean) / (R - 1) / R);
+        CHECK(fabs(mean - 1) < 4 * err + 2e-3 && err < 0.01, "species %d: <T>/T_w = %.5f +- %.5f over %d runs", sp, mean, err, R);
+    }
+}
+
 static void test_equilibrium(void)
 {
     couette_dsmc_config c;
@@ -178,26 +219,7 @@ static void test_equilibrium(void)
         CHECK(fabs(T1[0] / T1[1] - 1) < tol && fabs(T1[2] / T1[1] - 1) < tol, "impurity anisotropic: %.4f %.4f %.4f", T1[0], T1[1], T1[2]);
         CHECK(fabs(kurt - 5.0 / 3) < 0.02 && fabs(k1 - 5.0 / 3) < 0.02, "kurtosis %.4f %.4f (5/3)", kurt, k1);
     }
-    /* and at T_w: time averages per batch give the mean and its error. Relaxations
-       resample velocities without conserving energy exactly, so the total energy
-       random-walks between wall contacts (a relative ~sqrt(nu t_wall / N)); the
-       batch means measure that spread honestly. */
-    {
-        int sp;
-        for (sp = 1; sp <= 2; ++sp) {
-            double sum = 0, sum2 = 0, mean, err;
-            int b;
-            for (b = 0; b < c.batches; ++b) {
-                double tb = 0, nb = 0;
-                couette_dsmc_profile(s, sp, b, 1, cell);
-                for (I = 0; I < c.layers; ++I) { tb += cell[I].n * cell[I].T; nb += cell[I].n; }
-                sum += tb / nb; sum2 += (tb / nb) * (tb / nb);
-            }
-            mean = sum / c.batches;
-            err = sqrt((sum2 - c.batches * mean * mean) / (c.batches - 1) / c.batches);
-            CHECK(fabs(mean - 1) < 4 * err + 2e-3, "species %d: <T>/T_w = %.5f +- %.5f", sp, mean, err);
-        }
-    }
+    /* and at T_w, from independent runs (equilibrium_temperature below) */
     /* time-averaged profiles: uniform density and temperature, no flow (the tolerance
        allows for the momentum random walk of the relaxations, damped by the walls on
        a slow viscous time, which leaves flows of ~0.01-0.03 v0 in 20 tau-bar averages
@@ -1034,6 +1056,7 @@ int main(int argc, char **argv)
     test_config();
     test_walls();
     test_equilibrium();
+    test_equilibrium_temperature();
     test_few_per_layer();
     test_step_moments();
     test_draw_factor();
