@@ -52,13 +52,13 @@
        couette_dsmc__draw_factor), so that a relaxed impurity has the model's
        covariance T12/m1 I about the true centre. Likewise |u1 - u2|^2
        in (4.18) and (4.1) is the unbiased estimate from the two layer means. What
-       remains is a bias of the fields of order 1/N (relaxed particles are
-       correlated through the shared estimated fields): in shear (alpha = 0.9,
-       mu = 2, L = 8, U = 10; examples/nscan.sh) chi +0.90(7), eta +0.84(11), eta1
-       +1.94(15), N1 +3.56(18) % at N = 25 per layer, +0.11(6), +0.10(10), +0.25(7),
-       +0.62(22) % at N = 100; at equilibrium between walls the bulk is colder
-       than T_w by about 1/N (-0.4(3) % at 200) (examples/figures/validation.md).
-       Keep N >= 200 per layer, or extrapolate in 1/N;
+       remains (relaxed particles are correlated through the shared estimated
+       fields), in shear (alpha = 0.9, mu = 2, L = 8, U = 10; examples/nscan.sh):
+       chi +0.31(7), eta +0.86(14), eta1 -0.64(17), N1 -0.65(18) % at N = 25 per
+       layer, -0.03(6), +0.19(5), -0.36(14), -0.52(16) % at 100, -0.02(8),
+       +0.14(9), -0.18(23), -0.24(7) % at 200; at equilibrium between walls the
+       bulk is colder than T_w by about 1/N (examples/figures/validation.md).
+       Keep N >= 200 per layer;
      * drag (MC2): v -> u_i + exp(-zeta_i2 dt/2)(v - u_i), zeta_i2 from (4.1) with its
        (u_i - u_j)^2 term;
      * free flight y -> y + v_y dt; a particle that reaches a wall is re-emitted by
@@ -823,8 +823,9 @@ static void couette_dsmc__mean_cov(const couette_dsmc *s, int sp, int I, double 
    shear C is anisotropic (Cov u2 = Theta2/N2: xx != yy, xy = P2xy/(n2 N2) != 0):
    taking off only its trace/d in every direction (the previous stepper) left a
    traceless O(1/N) part in the impurity's target, measured as N1 +3.6 % and eta1 +1.9 %
-   at 25 particles a layer (alpha 0.9, mu 2, L 8, U 10; tensor: -0.5 % and -0.7 %, see
-   examples/figures/validation.md). The xz and yz parts vanish by symmetry and are
+   at 25 particles a layer (alpha 0.9, mu 2, L 8, U 10; tensor: -0.65 % and -0.64 %; at
+   the issue-12 point N1 +0.76 -> -0.09 %, eta1 +0.33 -> -0.10 %, examples/figures/
+   validation.md). The xz and yz parts vanish by symmetry and are
    not taken off. Cholesky factor of the 2x2 (x, y) block and the zz part; the diagonal
    floored at 1e-12 and the xy correlation held below 0.999 (a layer too cold for its
    centre's noise: at a few particles a layer the estimated C can be of order T12/mu). */

@@ -7,6 +7,8 @@
 #
 #   sh examples/dtscan.sh                      POINT=0.9:2:8:10, 8 seeds (~1.5 CPU-hours)
 #   POINT=a:mu:L:U SEEDS=S JOBS=J sh examples/dtscan.sh
+#   TAG=name sh examples/dtscan.sh             runs under seeds/<name>_dt<dt>/, table
+#                                              seeds/dtscan_<name>_<point>.tsv (another stepper)
 # Table: examples/figures/seeds/dtscan_<point>.tsv
 set -eu
 cd "$(dirname "$0")/.."
@@ -14,14 +16,15 @@ POINT=${POINT:-0.9:2:8:10}
 SEEDS=${SEEDS:-8}
 JOBS=${JOBS:-2}
 export POINT SEEDS JOBS
+TAG=${TAG:-}
 tag=$(echo "$POINT" | awk -F: '{ printf "a%s_mu%s_L%s_U%s", $1, $2, $3, $4 }')
 for dt in 0.006 0.003 0.0015; do
-    EXTRA="--dt $dt" NAME="dt$dt" sh examples/seeds.sh >/dev/null
+    EXTRA="--dt $dt" NAME="${TAG:+${TAG}_}dt$dt" sh examples/seeds.sh >/dev/null
 done
-out=examples/figures/seeds/dtscan_$tag.tsv
+out=examples/figures/seeds/dtscan_${TAG:+${TAG}_}$tag.tsv
 for dt in 0.006 0.003 0.0015; do
     awk -F '\t' -v dt="$dt" '$1 == "chi" || $1 == "eta" || $1 == "eta1" || $1 == "N1" { print $1, dt, $6, $7 }' \
-        "examples/figures/seeds/dt$dt/$tag.tsv"
+        "examples/figures/seeds/${TAG:+${TAG}_}dt$dt/$tag.tsv"
 done | awk '
     { q = $1; if (!(q in seen)) { seen[q] = 1; order[++nq] = q }
       k = ++n[q]; x[q, k] = $2; y[q, k] = $3; e[q, k] = $4 }
