@@ -824,7 +824,7 @@ static void couette_dsmc__mean_cov(const couette_dsmc *s, int sp, int I, double 
    taking off only its trace/d in every direction (the previous stepper) left a
    traceless O(1/N) part in the impurity's target, measured as N1 +3.6 % and eta1 +1.9 %
    at 25 particles a layer (alpha 0.9, mu 2, L 8, U 10; tensor: -0.65 % and -0.64 %; at
-   the issue-12 point N1 +0.76 -> -0.09 %, eta1 +0.33 -> -0.10 %, examples/figures/
+   the issue-12 point N1 +0.76 -> -0.01 %, eta1 +0.33 -> -0.08 %, examples/figures/
    validation.md). The xz and yz parts vanish by symmetry and are
    not taken off. Cholesky factor of the 2x2 (x, y) block and the zz part; the diagonal
    floored at 1e-12 and the xy correlation held below 0.999 (a layer too cold for its
