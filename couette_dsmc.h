@@ -829,17 +829,20 @@ static void couette_dsmc__mean_cov(const couette_dsmc *s, int sp, int I, double 
    not taken off. Cholesky factor of the 2x2 (x, y) block and the zz part; the diagonal
    floored at 1e-12 and the xy correlation held below 0.999 (a layer too cold for its
    centre's noise: at a few particles a layer the estimated C can be of order T12/mu). */
+static double couette_dsmc__floor_var(double v)
+{
+    return v > 1e-12 ? v : 1e-12;
+}
+
 static void couette_dsmc__draw_factor(const couette_dsmc *s, int I, double T12, couette_dsmc__ref *R)
 {
-    double c1[4], c2[4], C[4], mu = s->cfg.mu, mp2 = (1.0 + mu) * (1.0 + mu), sxx, syy, szz, sxy, cmax;
+    double c1[4], c2[4], C[4], mu = s->cfg.mu, mp2 = (1.0 + mu) * (1.0 + mu), sxx, syy, sxy, cmax;
     int j;
     couette_dsmc__mean_cov(s, 1, I, c1);
     couette_dsmc__mean_cov(s, 2, I, c2);
     for (j = 0; j < 4; ++j) C[j] = (mu * mu * c1[j] + c2[j]) / mp2;
-    sxx = T12 / mu - C[0];
-    if (!(sxx > 1e-12)) sxx = 1e-12;
-    syy = T12 / mu - C[1];
-    if (!(syy > 1e-12)) syy = 1e-12;
+    sxx = couette_dsmc__floor_var(T12 / mu - C[0]);
+    syy = couette_dsmc__floor_var(T12 / mu - C[1]);
     cmax = 0.999 * COUETTE_DSMC_SQRT(sxx * syy);
     sxy = -C[3];
     if (sxy > cmax) sxy = cmax;
@@ -847,9 +850,7 @@ static void couette_dsmc__draw_factor(const couette_dsmc *s, int I, double T12, 
     R->sr = COUETTE_DSMC_SQRT(sxx);
     R->sxy = sxy / R->sr;
     R->syy = COUETTE_DSMC_SQRT(syy - R->sxy * R->sxy);
-    szz = T12 / mu - C[2];
-    if (!(szz > 1e-12)) szz = 1e-12;
-    R->szz = s->cfg.d == 3 ? COUETTE_DSMC_SQRT(szz) : 0.0;
+    R->szz = s->cfg.d == 3 ? COUETTE_DSMC_SQRT(couette_dsmc__floor_var(T12 / mu - C[2])) : 0.0;
 }
 
 static void couette_dsmc__model_fields(couette_dsmc *s)

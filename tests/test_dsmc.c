@@ -310,19 +310,6 @@ static void test_step_moments(void)
     free(mem);
 }
 
-/* three standard normal deviates (Box-Muller; the fourth is dropped) */
-static void normals3(couette_xoshiro256 *g, double e[3])
-{
-    uint64_t u[4];
-    double r1, r2;
-    couette_xoshiro256_fill(g, u, 4);
-    r1 = sqrt(-2.0 * log(((u[0] >> 11) + 0.5) / 9007199254740992.0));
-    r2 = sqrt(-2.0 * log(((u[2] >> 11) + 0.5) / 9007199254740992.0));
-    e[0] = r1 * cos(2.0 * M_PI_LOCAL * ((u[1] >> 11) + 0.5) / 9007199254740992.0);
-    e[1] = r1 * sin(2.0 * M_PI_LOCAL * ((u[1] >> 11) + 0.5) / 9007199254740992.0);
-    e[2] = r2 * cos(2.0 * M_PI_LOCAL * ((u[3] >> 11) + 0.5) / 9007199254740992.0);
-}
-
 /* The impurity's relaxation draw about the estimated centre (couette_dsmc__draw_factor):
    a layer of 5 gas particles and 4 impurities (mu = 2) from anisotropic Gaussians
    with a shear-like xy part; the draw u12-hat + L xi must have covariance T12/mu I
@@ -334,7 +321,6 @@ static void test_draw_factor(void)
     couette_dsmc_config c;
     couette_dsmc *s;
     void *mem;
-    couette_xoshiro256 g;
     const double mu = 2.0, T12 = 1.0, U1[3] = {0.7, -0.2, 0.1}, U2[3] = {0.3, 0.4, -0.1};
     /* velocity covariances: gas Theta2 (m2 = 1), impurity Theta1/mu; xx, yy, zz, xy */
     const double V2[4] = {1.5, 0.7, 0.8, 0.6}, V1[4] = {0.9 / mu, 0.5 / mu, 0.6 / mu, 0.3 / mu};
@@ -347,10 +333,9 @@ static void test_draw_factor(void)
     c.d = 3; c.mu = mu; c.N1 = 100; c.N2 = 100; c.layers = 2; c.t_transient = 1; c.t_average = 1;
     s = make(&c, &mem);
     if (!s) { CHECK(0, "init"); return; }
-    couette_xoshiro256_seed(&g, 11);
-    for (r = 0; r < reps; ++r) {
+    for (r = 0; r < reps; ++r) {      /* normal deviates from the simulation's own generator */
         couette_dsmc__ref R;
-        double xi[3], u12[3], D[3], mean[2][3];
+        double u12[3], D[3], mean[2][3];
         int sp;
         for (sp = 1; sp <= 2; ++sp) {
             double *a = COUETTE_DSMC__PTR(s, s->off_acc[sp], double);
@@ -361,7 +346,7 @@ static void test_draw_factor(void)
             for (k = 0; k < COUETTE_DSMC__ACC; ++k) a[k] = 0.0;
             for (i = 0; i < n; ++i) {
                 double e[3], x, y, z;
-                normals3(&g, e);
+                e[0] = couette_dsmc__normal(s); e[1] = couette_dsmc__normal(s); e[2] = couette_dsmc__normal(s);
                 x = U[0] + lxx * e[0]; y = U[1] + lxy * e[0] + lyy * e[1]; z = U[2] + lzz * e[2];
                 a[0] += 1; a[1] += x; a[2] += y; a[3] += z; a[4] += x * x + y * y + z * z;
                 a[5] += x * x; a[6] += y * y; a[7] += x * y;
@@ -370,10 +355,10 @@ static void test_draw_factor(void)
         }
         for (k = 0; k < 3; ++k) u12[k] = (mu * mean[0][k] + mean[1][k]) / (1.0 + mu) - (mu * U1[k] + U2[k]) / (1.0 + mu);
         couette_dsmc__draw_factor(s, 0, T12, &R);
-        normals3(&g, xi);
-        D[0] = u12[0] + R.sr * xi[0];
-        D[1] = u12[1] + R.sxy * xi[0] + R.syy * xi[1];
-        D[2] = u12[2] + R.szz * xi[2];
+        D[0] = couette_dsmc__normal(s); D[1] = couette_dsmc__normal(s); D[2] = couette_dsmc__normal(s);
+        D[2] = u12[2] + R.szz * D[2];
+        D[1] = u12[1] + R.sxy * D[0] + R.syy * D[1];
+        D[0] = u12[0] + R.sr * D[0];
         S[0] += D[0] * D[0]; S[1] += D[1] * D[1]; S[2] += D[2] * D[2]; S[3] += D[0] * D[1];
     }
     for (k = 0; k < 4; ++k) {
