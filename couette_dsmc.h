@@ -99,9 +99,10 @@
 #include <stdint.h>
 
 #define COUETTE_DSMC_VERSION_STRING "0.1.0"
-#define COUETTE_DSMC_FORMAT_VERSION 4   /* checkpoint layout (2: relaxation debt, fixed-point clock;
+#define COUETTE_DSMC_FORMAT_VERSION 5   /* checkpoint layout (2: relaxation debt, fixed-point clock;
                                            3: sampled second and third moments per step, centred;
-                                           4: per-step v_x^2, v_y^2, v_x v_y, impurity draw tensor) */
+                                           4: per-step v_x^2, v_y^2, v_x v_y, impurity draw tensor;
+                                           5: Boltzmann cell lists with room, starts and ends) */
 
 #ifndef COUETTE_DSMC_DEF
 #ifdef COUETTE_DSMC_STATIC
@@ -433,8 +434,8 @@ struct couette_dsmc {
     size_t off_step;               /* one sampling step's raw sums, [layers + 1][NSAMP]: zero between steps */
     size_t off_rng;                /* uint64_t[NRNG] */
     /* Boltzmann mode only (0 otherwise) */
-    size_t off_idx[3];             /* int32 particle indices sorted by cell */
-    size_t off_start[3];           /* int32 first index of each cell, [layers + 1] */
+    size_t off_idx[3];             /* int32 cell lists, [N + slack] (couette_dsmc__flight) */
+    size_t off_start[3];           /* int32 cell list starts [layers + 1], then ends [layers + 1] */
     size_t off_gmax;               /* double running max of g per cell: [2][layers + 1] */
     uint64_t ncoll[3];             /* collisions ([2] gas-gas, [1] impurity-gas) or relaxations */
     uint64_t ncand[3];             /* candidate pairs */
@@ -460,6 +461,17 @@ COUETTE_DSMC_DEF const char *couette_dsmc_strerror(int status)
 /* ---------------------------------------------------------------------------------
    Random numbers: xoshiro256** (D. Blackman, S. Vigna, 2018), splitmix64 seeding.
    --------------------------------------------------------------------------------- */
+/* Rare paths of the particle loop are kept out of it (COLD: a smaller loop keeps its
+   state in registers: the relaxation to f_i2, the wall re-emission); the small
+   functions of the hot loops are inlined (HOT_INLINE: the random numbers, the moves). */
+#if defined(__GNUC__) || defined(__clang__)
+#define COUETTE_DSMC__COLD __attribute__((noinline, cold))
+#define COUETTE_DSMC__HOT_INLINE __attribute__((always_inline)) inline
+#else
+#define COUETTE_DSMC__COLD
+#define COUETTE_DSMC__HOT_INLINE inline
+#endif
+
 static uint64_t couette_dsmc__rotl(uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
 
 COUETTE_DSMC_DEF void couette_xoshiro256_seed(couette_xoshiro256 *g, uint64_t seed)
@@ -488,7 +500,7 @@ COUETTE_DSMC_DEF void couette_xoshiro256_fill(void *gv, uint64_t *buf, size_t n)
     g->s[0] = s0; g->s[1] = s1; g->s[2] = s2; g->s[3] = s3;
 }
 
-static void couette_dsmc__refill(couette_dsmc *s)
+static COUETTE_DSMC__COLD void couette_dsmc__refill(couette_dsmc *s)
 {
     uint64_t *buf = COUETTE_DSMC__PTR(s, s->off_rng, uint64_t);
     if (s->fill) s->fill(s->fill_state, buf, COUETTE_DSMC__NRNG);
@@ -496,14 +508,14 @@ static void couette_dsmc__refill(couette_dsmc *s)
     s->rng_pos = 0;
 }
 
-static uint64_t couette_dsmc__u64(couette_dsmc *s)
+static COUETTE_DSMC__HOT_INLINE uint64_t couette_dsmc__u64(couette_dsmc *s)
 {
     if (s->rng_pos == COUETTE_DSMC__NRNG) couette_dsmc__refill(s);
     return COUETTE_DSMC__PTR(s, s->off_rng, uint64_t)[s->rng_pos++];
 }
 
 /* uniform in (0, 1]: never 0, so log() is safe */
-static double couette_dsmc__uniform(couette_dsmc *s)
+static COUETTE_DSMC__HOT_INLINE double couette_dsmc__uniform(couette_dsmc *s)
 {
     return ((couette_dsmc__u64(s) >> 11) + 1) * (1.0 / 9007199254740992.0);
 }
@@ -561,6 +573,15 @@ COUETTE_DSMC_DEF void couette_dsmc_config_default(couette_dsmc_config *c)
     c->seed = 1;
 }
 
+/* Boltzmann mode: the room the cell lists have beyond the n particles of a species,
+   2 sqrt(n M) entries (M layers): 2 sqrt(n/M) a cell, about 4 standard deviations of
+   a cell's count change in a step even when the flight reshuffles the cells
+   completely (Poisson: sqrt(n/M)); see couette_dsmc__flight */
+static long couette_dsmc__slack(long n, int M)
+{
+    return n > 0 ? 2 * (long)COUETTE_DSMC_SQRT((double)n * (double)M) + M : 0;
+}
+
 static int couette_dsmc__fail(char *msg, size_t len, const char *text)
 {
     if (msg && len) {      /* a plain copy: GCC 12 misreads memcpy here after constant
@@ -581,8 +602,6 @@ COUETTE_DSMC_DEF int couette_dsmc_config_check(const couette_dsmc_config *c, cha
         return couette_dsmc__fail(msg, len, "unknown model");
     if (c->model == COUETTE_DSMC_BOLTZMANN && c->d != 3)
         return couette_dsmc__fail(msg, len, "the Boltzmann mode is for d = 3 (hard spheres)");
-    if (c->model == COUETTE_DSMC_BOLTZMANN && (c->N1 > 2147483647L || c->N2 > 2147483647L))
-        return couette_dsmc__fail(msg, len, "too many particles for the Boltzmann mode's cell lists");
     if (c->boundary != COUETTE_DSMC_WALLS && c->boundary != COUETTE_DSMC_PERIODIC)
         return couette_dsmc__fail(msg, len, "unknown boundary");
     if (!(c->alpha22 > 0 && c->alpha22 <= 1)) return couette_dsmc__fail(msg, len, "alpha22 must be in (0, 1]");
@@ -597,6 +616,9 @@ COUETTE_DSMC_DEF int couette_dsmc_config_check(const couette_dsmc_config *c, cha
     if (c->N1 < 0) return couette_dsmc__fail(msg, len, "N1 must be >= 0");
     if (c->N2 > 2000000000L || c->N1 > 2000000000L) return couette_dsmc__fail(msg, len, "too many particles");
     if (c->layers < 1 || c->layers > 10000000) return couette_dsmc__fail(msg, len, "layers must be in [1, 1e7]");
+    if (c->model == COUETTE_DSMC_BOLTZMANN && (c->N1 > 2147483647L - couette_dsmc__slack(c->N1, c->layers) ||
+                                               c->N2 > 2147483647L - couette_dsmc__slack(c->N2, c->layers)))
+        return couette_dsmc__fail(msg, len, "too many particles for the Boltzmann mode's cell lists");
     if (!(c->dt > 0 && COUETTE_DSMC__FINITE(c->dt))) return couette_dsmc__fail(msg, len, "dt must be positive and finite");
     /* nu dt: nu2 = 1 at the mean density and T_w, and the fields stay within a few
        times that in the flows this code is for */
@@ -652,9 +674,9 @@ static size_t couette_dsmc__layout(const couette_dsmc_config *c, couette_dsmc *s
         for (sp = 1; sp <= 2; ++sp) {
             size_t n = (size_t)(sp == 1 ? c->N1 : c->N2);
             if (s) s->off_idx[sp] = off;
-            off += couette_dsmc__round(n * sizeof(int32_t));
+            off += couette_dsmc__round((n + couette_dsmc__slack((long)n, c->layers)) * sizeof(int32_t));
             if (s) s->off_start[sp] = off;
-            off += couette_dsmc__round((M + 1) * sizeof(int32_t));
+            off += couette_dsmc__round(2 * M * sizeof(int32_t));
         }
         if (s) s->off_gmax = off;
         off += couette_dsmc__round(2 * M * sizeof(double));
@@ -678,9 +700,8 @@ COUETTE_DSMC_DEF size_t couette_dsmc_memory_size(const couette_dsmc_config *c)
      T12 = T~1 + 2mu/(1+mu)^2 {T~2 - T~1 + |u1-u2|^2/(2d) [1 + (T~2-T~1)/(T~1/mu + T~2)]} (4.18).
    A layer with fewer than 2 particles of a species takes the gas's (or T_w) values.
    --------------------------------------------------------------------------------- */
-static void couette_dsmc__moments(const couette_dsmc *s, int sp, int I, double *n, double *u, double *T)
+static void couette_dsmc__moments_of(const couette_dsmc *s, int sp, const double *a, double *n, double *u, double *T)
 {
-    const double *a = COUETTE_DSMC__CPTR(s, s->off_acc[sp], double) + COUETTE_DSMC__ACC * I;
     long N = sp == 1 ? s->cfg.N1 : s->cfg.N2;
     double cnt = a[0];
     *n = N > 0 ? cnt * s->cfg.layers / (double)N : 0.0;
@@ -692,6 +713,12 @@ static void couette_dsmc__moments(const couette_dsmc *s, int sp, int I, double *
         u[0] = u[1] = u[2] = 0.0;
         *T = -1.0;                              /* unknown */
     }
+}
+
+/* the same from layer I's per-step moments */
+static void couette_dsmc__moments(const couette_dsmc *s, int sp, int I, double *n, double *u, double *T)
+{
+    couette_dsmc__moments_of(s, sp, COUETTE_DSMC__CPTR(s, s->off_acc[sp], double) + COUETTE_DSMC__ACC * I, n, u, T);
 }
 
 /* 1/N of a layer's particle count (0 for N < 2, where the fields fall back) */
@@ -994,15 +1021,6 @@ static int couette_dsmc__layer(const couette_dsmc *s, double y)
     return I < 0 ? 0 : (I >= s->cfg.layers ? s->cfg.layers - 1 : I);
 }
 
-/* Rare paths of the particle loop, kept out of it (a smaller loop keeps its state in
-   registers): the relaxation to f_i2 and the wall re-emission. */
-#if defined(__GNUC__) || defined(__clang__)
-#define COUETTE_DSMC__COLD __attribute__((noinline, cold))
-#define COUETTE_DSMC__HOT_INLINE __attribute__((always_inline)) inline
-#else
-#define COUETTE_DSMC__COLD
-#define COUETTE_DSMC__HOT_INLINE inline
-#endif
 
 /* A relaxation happens at a time uniformly spread over the step (nu dt << 1): the new
    velocity is dragged over the rest of it, dt/2 on average, not over the whole step as
@@ -1449,6 +1467,106 @@ static COUETTE_DSMC__HOT_INLINE void couette_dsmc__pass_body(couette_dsmc *s, in
     if (sampling) couette_dsmc__fold(samp, M, COUETTE_DSMC__NSAMP);
 }
 
+/* ---------------------------------------------------------------------------------
+   Boltzmann mode, a step that is not sampled: the flight and the cell lists in one
+   loop. The flight between collisions changes only y (and the velocities of the
+   particles that meet a wall), and the step needs of the per-step accumulators only
+   the layer counts; so this loop reads y and v_y, writes y, and files each particle
+   into its cell's list, where the full pass reads and writes all four arrays and adds
+   eight moments a particle (39 % of the step, the SPARTA problem at 4e5), and the
+   counting sort then read y again (24 %). The lists have room: cell I's starts at
+   start[I] = sum over J < I of (count_J + m), count_J of the step before, m =
+   slack/M (couette_dsmc__slack), and the loop appends to it (its end, end[I], is the
+   cursor); a cell that gains more than m particles in the step overflows: the loop
+   goes on counting, and the lists are then made by the counting sort
+   (couette_dsmc__cells, packed). Either way a list holds its cell's particles in
+   increasing order, the same lists. The trajectories are the full pass's bitwise (its
+   drag is f = 1, g = 0 here: f v + g = v exactly, but for the sign of a zero), the
+   walls are met in the same particle order, so the random numbers are the same. The
+   per-step moments are then the counts alone (couette_dsmc_instant counts the
+   particles itself in this mode); sampling steps take the full pass and the sort.
+   --------------------------------------------------------------------------------- */
+typedef struct { double *Y, *VX, *VY, *VZ, h, inv_dy, dt; int M; } couette_dsmc__fly_ctx;
+
+/* particle k's flight; returns its cell */
+static COUETTE_DSMC__HOT_INLINE int32_t couette_dsmc__fly_one(couette_dsmc *s, int sp, const couette_dsmc__fly_ctx *F, long k)
+{
+    double *Y = F->Y;
+    const double h = F->h, y = Y[k];
+    double yn = y + F->VY[k] * F->dt;
+    int J;
+    if (COUETTE_DSMC_FABS(yn) > h) {
+        double t[3];
+        t[0] = F->VX[k]; t[1] = F->VY[k]; t[2] = F->VZ[k];
+        yn = couette_dsmc__wall_cold(s, sp, y, t, t + 1, t + 2, 0);
+        F->VX[k] = t[0]; F->VY[k] = t[1]; F->VZ[k] = t[2];
+    }
+    Y[k] = yn;
+    J = (int)((yn + h) * F->inv_dy);
+    return J < F->M ? J : F->M - 1;
+}
+
+/* The particles go in blocks: first the flights of a block, with their cells into J[]
+   (SSE2 pairs where neither meets a wall, the scalar path's operations lane by lane),
+   then the filing, which is the loop's cost (the cursor's load and store a particle,
+   measured ~1 ns; the flights in pairs ~0.3). Returns 1 if a cell overflowed its room
+   (its list then ran into the next ones, a write past the last entry going to the
+   last entry: the lists are to be made anew), else 0. */
+static int couette_dsmc__flight(couette_dsmc *s, int sp)
+{
+    const long n = sp == 1 ? s->cfg.N1 : s->cfg.N2, room = couette_dsmc__slack(n, s->cfg.layers);
+    const int M = s->cfg.layers;
+    const int32_t m = (int32_t)(room / M), last = (int32_t)(n + room - 1);
+    double *acc = COUETTE_DSMC__PTR(s, s->off_acc[sp], double);
+    int32_t *idx = COUETTE_DSMC__PTR(s, s->off_idx[sp], int32_t);
+    int32_t *start = COUETTE_DSMC__PTR(s, s->off_start[sp], int32_t), *end = start + (M + 1);
+    int32_t J[COUETTE_DSMC__BLOCK];
+    couette_dsmc__fly_ctx F;
+    long b;
+    int I, over = 0;
+    F.Y = COUETTE_DSMC__PTR(s, s->off_p[sp][0], double); F.VX = COUETTE_DSMC__PTR(s, s->off_p[sp][1], double);
+    F.VY = COUETTE_DSMC__PTR(s, s->off_p[sp][2], double); F.VZ = COUETTE_DSMC__PTR(s, s->off_p[sp][3], double);
+    F.h = 0.5 * s->cfg.L; F.inv_dy = 1.0 / s->dy; F.dt = s->cfg.dt; F.M = M;
+    start[0] = 0;
+    for (I = 0; I < M; ++I) { end[I] = start[I]; start[I + 1] = start[I] + (int32_t)acc[COUETTE_DSMC__ACC * I] + m; }
+    for (b = 0; b < n; b += COUETTE_DSMC__BLOCK) {
+        const int e = (int)(n - b < COUETTE_DSMC__BLOCK ? n - b : COUETTE_DSMC__BLOCK);
+        int i = 0;
+#if COUETTE_DSMC__SSE2
+        {
+            const __m128d H = _mm_set1_pd(F.h), DT = _mm_set1_pd(F.dt), INV = _mm_set1_pd(F.inv_dy), SIGN = _mm_set1_pd(-0.0);
+            const __m128i TOP = _mm_set1_epi32(M - 1);
+            for (; i + 1 < e; i += 2) {
+                const long k = b + i;
+                const __m128d yn = _mm_add_pd(_mm_loadu_pd(F.Y + k), _mm_mul_pd(_mm_loadu_pd(F.VY + k), DT));
+                __m128i c, gt;
+                if (_mm_movemask_pd(_mm_cmpgt_pd(_mm_andnot_pd(SIGN, yn), H))) {
+                    J[i] = couette_dsmc__fly_one(s, sp, &F, k);
+                    J[i + 1] = couette_dsmc__fly_one(s, sp, &F, k + 1);
+                    continue;
+                }
+                _mm_storeu_pd(F.Y + k, yn);
+                c = _mm_cvttpd_epi32(_mm_mul_pd(_mm_add_pd(yn, H), INV));
+                gt = _mm_cmpgt_epi32(c, TOP);                  /* y = L/2: the last layer */
+                c = _mm_or_si128(_mm_and_si128(gt, TOP), _mm_andnot_si128(gt, c));
+                _mm_storel_epi64((__m128i *)(void *)(J + i), c);
+            }
+        }
+#endif
+        for (; i < e; ++i) J[i] = couette_dsmc__fly_one(s, sp, &F, b + i);
+        for (i = 0; i < e; ++i) {
+            const int32_t q = end[J[i]]++;
+            idx[q < last ? q : last] = (int32_t)(b + i);
+        }
+    }
+    COUETTE_DSMC_MEMSET(acc, 0, (size_t)(M + 1) * COUETTE_DSMC__ACC * sizeof(double));
+    for (I = 0; I < M; ++I) {
+        acc[COUETTE_DSMC__ACC * I] = (double)(end[I] - start[I]);
+        over |= end[I] > start[I + 1];
+    }
+    return over;
+}
+
 /* two instances of the loop, with and without sampling (a constant flag after inlining) */
 static void couette_dsmc__pass(couette_dsmc *s, int sp, double *samp)
 {
@@ -1490,8 +1608,8 @@ static void couette_dsmc__accumulate(couette_dsmc *s, int sp)
    = 1), so F_N pi sigma2^2 / V = pi n2-bar sigma2^2 M/N2. With that choice the
    Maxwellian hard-sphere cooling rate is exactly the kinetic model's zeta* nu2.
    Collision: the unit vector sigma along the line of centres has density
-   proportional to (sigma . g) on the half sphere sigma . g > 0, i.e. cos(theta) =
-   sqrt(U); then (direct form of 2.3) v1 -> v1 - mu_ji (1+alpha)(sigma.g) sigma,
+   proportional to (sigma . g) on the half sphere sigma . g > 0 (drawn through the
+   isotropic elastic scattering: couette_dsmc__scatter); then (direct form of 2.3) v1 -> v1 - mu_ji (1+alpha)(sigma.g) sigma,
    v2 -> v2 + mu_ij (1+alpha)(sigma.g) sigma: momentum exactly conserved, the energy
    lost is (1 - alpha^2) times the normal relative kinetic energy.
    --------------------------------------------------------------------------------- */
@@ -1501,12 +1619,17 @@ static double couette_dsmc__nsigma2(const couette_dsmc_config *c)
 }
 
 /* uniform integer in [0, n), n < 2^32 */
-static uint32_t couette_dsmc__index(couette_dsmc *s, uint32_t n)
+static COUETTE_DSMC__HOT_INLINE uint32_t couette_dsmc__index(couette_dsmc *s, uint32_t n)
 {
     return (uint32_t)(((couette_dsmc__u64(s) >> 32) * (uint64_t)n) >> 32);
 }
 
-/* counting sort of the particle indices of species sp by layer */
+#if defined(__GNUC__) || defined(__clang__)
+#define COUETTE_DSMC__PREFETCHW(p) __builtin_prefetch((p), 1)
+#else
+#define COUETTE_DSMC__PREFETCHW(p) ((void)0)
+#endif
+/* the cell lists of species sp by a counting sort, packed (no room between them) */
 static void couette_dsmc__cells(couette_dsmc *s, int sp)
 {
     const couette_dsmc_config *c = &s->cfg;
@@ -1515,44 +1638,48 @@ static void couette_dsmc__cells(couette_dsmc *s, int sp)
     const double *Y = COUETTE_DSMC__CPTR(s, s->off_p[sp][0], double);
     const double *acc = COUETTE_DSMC__CPTR(s, s->off_acc[sp], double);
     int32_t *idx = COUETTE_DSMC__PTR(s, s->off_idx[sp], int32_t);
-    int32_t *start = COUETTE_DSMC__PTR(s, s->off_start[sp], int32_t);
+    int32_t *start = COUETTE_DSMC__PTR(s, s->off_start[sp], int32_t), *end = start + (M + 1);
     double h = 0.5 * c->L, inv_dy = 1.0 / s->dy;
-    /* start[J + 1] serves as cell J's fill cursor: it begins at the start of cell J
-       (the counts of the layers before J, from the pass's moments) and ends, after
-       the fill, at its end, which is the start of cell J + 1 */
-    start[0] = start[1] = 0;
-    for (I = 1; I < M; ++I) start[I + 1] = start[I] + (int32_t)acc[COUETTE_DSMC__ACC * (I - 1)];
+    start[0] = 0;            /* the counts of the layers, from the pass's moments */
+    for (I = 0; I < M; ++I) { end[I] = start[I]; start[I + 1] = start[I] + (int32_t)acc[COUETTE_DSMC__ACC * I]; }
     for (k = 0; k < n; ++k) {
         int J = (int)((Y[k] + h) * inv_dy);
         if (J >= M) J = M - 1;
-        idx[start[J + 1]++] = (int32_t)k;
+        idx[end[J]++] = (int32_t)k;
     }
 }
 
-/* sigma . g and sigma for a hard-sphere collision with relative velocity g */
-static double couette_dsmc__normal_dir(couette_dsmc *s, const double g[3], double gn, double e[3])
+/* (sigma . g) sigma for a hard-sphere collision with relative velocity g (gn = |g|
+   > 0), sigma drawn with density proportional to sigma . g on the half sphere sigma . g
+   > 0. Drawn through the elastic hard-sphere scattering, which in three dimensions is
+   isotropic: with n uniform on the unit sphere, sigma = (g - |g| n)/|g - |g| n| has
+   exactly that density (cos theta = sigma . g/|g| = sqrt((1 - g-hat . n)/2), and
+   g-hat . n is uniform on [-1, 1], so cos^2 theta is uniform: the density 2 cos theta
+   of the weight sigma . g), and (sigma . g) sigma = (g - |g| n)/2, with no square root
+   but |g| and no trigonometry. n by Marsaglia's method (1972): (a, b) uniform in the
+   unit disc by rejection (pi/4 accepted), n = (2a r, 2b r, 1 - 2q), q = a^2 + b^2,
+   r = sqrt(1 - q). (Hard disks, d = 2, would not scatter isotropically; the
+   Boltzmann mode is three-dimensional.) */
+static void couette_dsmc__scatter(couette_dsmc *s, double gx, double gy, double gz, double gn, double kv[3])
 {
-    double ct = COUETTE_DSMC_SQRT(couette_dsmc__uniform(s)), st = COUETTE_DSMC_SQRT(1.0 - ct * ct);
-    double ph = COUETTE_DSMC__TWOPI * couette_dsmc__uniform(s), cp = COUETTE_DSMC_COS(ph), sn = COUETTE_DSMC_SIN(ph);
-    double gx = g[0] / gn, gy = g[1] / gn, gz = g[2] / gn, a[3], b[3], t;
-    /* an orthonormal pair a, b perpendicular to g-hat */
-    if (COUETTE_DSMC_FABS(gx) < 0.9) { a[0] = 0; a[1] = gz; a[2] = -gy; }
-    else { a[0] = -gz; a[1] = 0; a[2] = gx; }
-    t = COUETTE_DSMC_SQRT(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
-    a[0] /= t; a[1] /= t; a[2] /= t;
-    b[0] = gy * a[2] - gz * a[1]; b[1] = gz * a[0] - gx * a[2]; b[2] = gx * a[1] - gy * a[0];
-    e[0] = ct * gx + st * (cp * a[0] + sn * b[0]);
-    e[1] = ct * gy + st * (cp * a[1] + sn * b[1]);
-    e[2] = ct * gz + st * (cp * a[2] + sn * b[2]);
-    return ct * gn;
+    double a, b, q, r;
+    do {
+        a = 2.0 * couette_dsmc__uniform(s) - 1.0;
+        b = 2.0 * couette_dsmc__uniform(s) - 1.0;
+        q = a * a + b * b;
+    } while (q >= 1.0);
+    r = 2.0 * COUETTE_DSMC_SQRT(1.0 - q);
+    kv[0] = 0.5 * (gx - gn * (a * r));
+    kv[1] = 0.5 * (gy - gn * (b * r));
+    kv[2] = 0.5 * (gz - gn * (1.0 - 2.0 * q));
 }
 
-/* eq. (2.3), direct form, one partner: v -> v + k sigma, with k = -mu_ji (1 + alpha)
-   (sigma . g) for particle i and +mu_ij (1 + alpha)(sigma . g) for j (g = v_i - v_j,
-   mu_ij = m_i/(m_i + m_j)) */
-static void couette_dsmc__kick(double *vx, double *vy, double *vz, const double e[3], double k)
+/* eq. (2.3), direct form, one partner: v -> v + k (sigma . g) sigma, with k = -mu_ji
+   (1 + alpha) for particle i and +mu_ij (1 + alpha) for j (g = v_i - v_j, mu_ij =
+   m_i/(m_i + m_j)); kv = (sigma . g) sigma */
+static void couette_dsmc__kick(double *vx, double *vy, double *vz, const double kv[3], double k)
 {
-    *vx += k * e[0]; *vy += k * e[1]; *vz += k * e[2];
+    *vx += k * kv[0]; *vy += k * kv[1]; *vz += k * kv[2];
 }
 
 /* NTC candidate count: the expected number, rounded up or down at random (unbiased) */
@@ -1564,14 +1691,39 @@ static long couette_dsmc__candidates(couette_dsmc *s, double expect)
 }
 
 /* A candidate pair with relative velocity g: raises the cell's running g_max, accepts
-   with probability |g|/g_max; then returns sigma . g >= 0 and sigma (e), else -1. */
-static double couette_dsmc__accept(couette_dsmc *s, double gx, double gy, double gz, double *gmax, double e[3])
+   with probability |g|/g_max; then gives (sigma . g) sigma (kv) and returns 1, else 0. */
+static COUETTE_DSMC__HOT_INLINE int couette_dsmc__accept(couette_dsmc *s, double gx, double gy, double gz, double *gmax,
+                                                         double kv[3])
 {
-    double gv[3], gn = COUETTE_DSMC_SQRT(gx * gx + gy * gy + gz * gz);
-    if (gn > *gmax) *gmax = gn;
-    if (couette_dsmc__uniform(s) * *gmax > gn || gn == 0) return -1.0;
-    gv[0] = gx; gv[1] = gy; gv[2] = gz;
-    return couette_dsmc__normal_dir(s, gv, gn, e);
+    const double g2 = gx * gx + gy * gy + gz * gz;
+    double t;
+    if (g2 > *gmax * *gmax) *gmax = COUETTE_DSMC_SQRT(g2);
+    t = couette_dsmc__uniform(s) * *gmax;
+    if (t * t > g2 || g2 == 0) return 0;           /* |g| < u g_max, without the root */
+    couette_dsmc__scatter(s, gx, gy, gz, COUETTE_DSMC_SQRT(g2), kv);
+    return 1;
+}
+
+/* Candidate pairs are drawn LOOK pairs ahead of their collision, and their velocities
+   prefetched when drawn: a step touches each particle's velocity ~0.1 times (at the
+   SPARTA problem's rate), so nearly every candidate's six loads miss the caches,
+   even with the particles in cell order (measured: the same time either way), and
+   the acceptance test's unpredictable branch keeps the processor from overlapping
+   one pair's misses with the next one's. The pairs are independent uniform draws,
+   so drawing them early changes nothing in the law; a pair's velocities are read
+   when it collides, after the collisions before it. */
+#define COUETTE_DSMC__LOOK 16
+
+static COUETTE_DSMC__HOT_INLINE void couette_dsmc__prefetch3(const double *x, const double *y, const double *z, int32_t k)
+{
+    COUETTE_DSMC__PREFETCHW(x + k); COUETTE_DSMC__PREFETCHW(y + k); COUETTE_DSMC__PREFETCHW(z + k);
+}
+
+/* a gas-gas candidate pair of cell list L (n >= 2 entries): two distinct entries */
+static COUETTE_DSMC__HOT_INLINE void couette_dsmc__pair22(couette_dsmc *s, const int32_t *L, uint32_t n, int32_t *a, int32_t *b)
+{
+    const uint32_t r1 = couette_dsmc__index(s, n), r2 = couette_dsmc__index(s, n - 1);
+    *a = L[r1]; *b = L[r2 + (r2 >= r1)];
 }
 
 static void couette_dsmc__collide(couette_dsmc *s)
@@ -1590,34 +1742,56 @@ static void couette_dsmc__collide(couette_dsmc *s)
     const int32_t *i2 = COUETTE_DSMC__CPTR(s, s->off_idx[2], int32_t), *st2 = COUETTE_DSMC__CPTR(s, s->off_start[2], int32_t);
     const int32_t *i1 = c->N1 ? COUETTE_DSMC__CPTR(s, s->off_idx[1], int32_t) : 0;
     const int32_t *st1 = c->N1 ? COUETTE_DSMC__CPTR(s, s->off_start[1], int32_t) : 0;
-    for (I = 0; I < M; ++I) {
-        long n2 = st2[I + 1] - st2[I], n1 = c->N1 ? st1[I + 1] - st1[I] : 0, nc, q;
+    const int32_t *en2 = st2 + (M + 1), *en1 = c->N1 ? st1 + (M + 1) : 0;
+    int32_t A[COUETTE_DSMC__LOOK], B[COUETTE_DSMC__LOOK];
+    for (I = 0; I < M; ++I) {                       /* cell I's lists: [start, end) */
+        long n2 = en2[I] - st2[I], n1 = c->N1 ? en1[I] - st1[I] : 0, nc, q;
         if (n2 >= 2) {                                            /* gas-gas */
-            double *g = gm + I;
-            nc = couette_dsmc__candidates(s, 0.5 * (double)n2 * (double)(n2 - 1) * K22 * *g);
+            const int32_t *L = i2 + st2[I];
+            double gmax = gm[I];
+            nc = couette_dsmc__candidates(s, 0.5 * (double)n2 * (double)(n2 - 1) * K22 * gmax);
             s->ncand[2] += (uint64_t)nc;
+            for (q = 0; q < nc && q < COUETTE_DSMC__LOOK; ++q) {
+                couette_dsmc__pair22(s, L, (uint32_t)n2, A + q, B + q);
+                couette_dsmc__prefetch3(X2, Y2, Z2, A[q]); couette_dsmc__prefetch3(X2, Y2, Z2, B[q]);
+            }
             for (q = 0; q < nc; ++q) {
-                uint32_t r1 = couette_dsmc__index(s, (uint32_t)n2), r2 = couette_dsmc__index(s, (uint32_t)n2 - 1);
-                int32_t a = i2[st2[I] + r1], b = i2[st2[I] + r2 + (r2 >= r1)];
-                double e[3], sg = couette_dsmc__accept(s, X2[a] - X2[b], Y2[a] - Y2[b], Z2[a] - Z2[b], g, e);
-                if (sg < 0) continue;
-                couette_dsmc__kick(X2 + a, Y2 + a, Z2 + a, e, -f22 * sg);
-                couette_dsmc__kick(X2 + b, Y2 + b, Z2 + b, e, f22 * sg);
+                const int t = (int)(q & (COUETTE_DSMC__LOOK - 1));
+                const int32_t a = A[t], b = B[t];
+                double kv[3];
+                if (q + COUETTE_DSMC__LOOK < nc) {
+                    couette_dsmc__pair22(s, L, (uint32_t)n2, A + t, B + t);
+                    couette_dsmc__prefetch3(X2, Y2, Z2, A[t]); couette_dsmc__prefetch3(X2, Y2, Z2, B[t]);
+                }
+                if (!couette_dsmc__accept(s, X2[a] - X2[b], Y2[a] - Y2[b], Z2[a] - Z2[b], &gmax, kv)) continue;
+                couette_dsmc__kick(X2 + a, Y2 + a, Z2 + a, kv, -f22);
+                couette_dsmc__kick(X2 + b, Y2 + b, Z2 + b, kv, f22);
                 s->ncoll[2]++;
             }
+            gm[I] = gmax;
         }
         if (n1 >= 1 && n2 >= 1) {                                 /* impurity-gas */
-            double *g = gm + (M + 1) + I;
-            nc = couette_dsmc__candidates(s, (double)n1 * (double)n2 * K12 * *g);
+            const int32_t *L1 = i1 + st1[I], *L2 = i2 + st2[I];
+            double gmax = gm[(M + 1) + I];
+            nc = couette_dsmc__candidates(s, (double)n1 * (double)n2 * K12 * gmax);
             s->ncand[1] += (uint64_t)nc;
+            for (q = 0; q < nc && q < COUETTE_DSMC__LOOK; ++q) {
+                A[q] = L1[couette_dsmc__index(s, (uint32_t)n1)]; B[q] = L2[couette_dsmc__index(s, (uint32_t)n2)];
+                couette_dsmc__prefetch3(X1, Y1, Z1, A[q]); couette_dsmc__prefetch3(X2, Y2, Z2, B[q]);
+            }
             for (q = 0; q < nc; ++q) {
-                int32_t a = i1[st1[I] + couette_dsmc__index(s, (uint32_t)n1)];
-                int32_t b = i2[st2[I] + couette_dsmc__index(s, (uint32_t)n2)];
-                double e[3], sg = couette_dsmc__accept(s, X1[a] - X2[b], Y1[a] - Y2[b], Z1[a] - Z2[b], g, e);
-                if (sg < 0) continue;
-                couette_dsmc__kick(X1 + a, Y1 + a, Z1 + a, e, -f12 * sg);
+                const int t = (int)(q & (COUETTE_DSMC__LOOK - 1));
+                const int32_t a = A[t], b = B[t];
+                double kv[3];
+                if (q + COUETTE_DSMC__LOOK < nc) {
+                    A[t] = L1[couette_dsmc__index(s, (uint32_t)n1)]; B[t] = L2[couette_dsmc__index(s, (uint32_t)n2)];
+                    couette_dsmc__prefetch3(X1, Y1, Z1, A[t]); couette_dsmc__prefetch3(X2, Y2, Z2, B[t]);
+                }
+                if (!couette_dsmc__accept(s, X1[a] - X2[b], Y1[a] - Y2[b], Z1[a] - Z2[b], &gmax, kv)) continue;
+                couette_dsmc__kick(X1 + a, Y1 + a, Z1 + a, kv, -f12);
                 s->ncoll[1]++;
             }
+            gm[(M + 1) + I] = gmax;
         }
     }
 }
@@ -1712,7 +1886,11 @@ COUETTE_DSMC_DEF long couette_dsmc_advance(couette_dsmc *s, long max_steps)
         /* both modes sample at the middle of the flight (see the pass): the kinetic
            mode after relaxation and drag, the Boltzmann mode after the previous step's
            collisions, which are the states of the symmetric splitting either way */
-        {
+        if (s->cfg.model == COUETTE_DSMC_BOLTZMANN && !samp) {     /* flight and cell lists */
+            if (couette_dsmc__flight(s, 2)) couette_dsmc__cells(s, 2);
+            if (s->cfg.N1 && couette_dsmc__flight(s, 1)) couette_dsmc__cells(s, 1);
+            couette_dsmc__collide(s);
+        } else {
             double *step = samp ? COUETTE_DSMC__PTR(s, s->off_step, double) : 0;
             couette_dsmc__pass(s, 2, step);
             if (samp) couette_dsmc__centre_step(s, 2, samp + (size_t)(s->cfg.layers + 1) * COUETTE_DSMC__NSAMP);
@@ -1720,11 +1898,11 @@ COUETTE_DSMC_DEF long couette_dsmc_advance(couette_dsmc *s, long max_steps)
                 couette_dsmc__pass(s, 1, step);
                 if (samp) couette_dsmc__centre_step(s, 1, samp);
             }
-        }
-        if (s->cfg.model == COUETTE_DSMC_BOLTZMANN) {    /* the pass was a free flight */
-            couette_dsmc__cells(s, 2);
-            if (s->cfg.N1) couette_dsmc__cells(s, 1);
-            couette_dsmc__collide(s);
+            if (s->cfg.model == COUETTE_DSMC_BOLTZMANN) {    /* the pass was a free flight */
+                couette_dsmc__cells(s, 2);
+                if (s->cfg.N1) couette_dsmc__cells(s, 1);
+                couette_dsmc__collide(s);
+            }
         }
         couette_dsmc__fields(s);
         ++s->step;
@@ -1941,16 +2119,42 @@ COUETTE_DSMC_DEF int couette_dsmc_profile(const couette_dsmc *s, int sp, int b, 
     return couette_dsmc__profile_src(&src, sp, b, group, out);
 }
 
+/* The Boltzmann mode keeps only the layer counts from step to step: its instantaneous
+   moments are summed from the particles (the state after the step's collisions; the
+   kinetic mode's are the moments the step's fields came from, after the flight). */
+static void couette_dsmc__instant_sums(const couette_dsmc *s, int sp, couette_dsmc_cell *out)
+{
+    const long n = sp == 1 ? s->cfg.N1 : s->cfg.N2;
+    const double *Y = COUETTE_DSMC__CPTR(s, s->off_p[sp][0], double), *VX = COUETTE_DSMC__CPTR(s, s->off_p[sp][1], double);
+    const double *VY = COUETTE_DSMC__CPTR(s, s->off_p[sp][2], double), *VZ = COUETTE_DSMC__CPTR(s, s->off_p[sp][3], double);
+    long k;
+    for (k = 0; k < n; ++k) {      /* count, v and |v|^2 in n, u and T */
+        couette_dsmc_cell *o = out + couette_dsmc__layer(s, Y[k]);
+        o->n += 1; o->ux += VX[k]; o->uy += VY[k]; o->uz += VZ[k];
+        o->T += VX[k] * VX[k] + VY[k] * VY[k] + VZ[k] * VZ[k];
+    }
+}
+
 COUETTE_DSMC_DEF int couette_dsmc_instant(const couette_dsmc *s, int sp, couette_dsmc_cell *out)
 {
+    const int boltz = s && s->cfg.model == COUETTE_DSMC_BOLTZMANN;
     int I;
     if (!s || !out || (sp != 1 && sp != 2)) return COUETTE_DSMC_EINVAL;
+    if (boltz) {
+        COUETTE_DSMC_MEMSET(out, 0, (size_t)s->cfg.layers * sizeof *out);
+        couette_dsmc__instant_sums(s, sp, out);
+    }
     for (I = 0; I < s->cfg.layers; ++I) {
         double n, u[3], T;
         couette_dsmc_cell *o = out + I;
+        if (boltz) {
+            const double a[5] = {o->n, o->ux, o->uy, o->uz, o->T};
+            couette_dsmc__moments_of(s, sp, a, &n, u, &T);
+        } else {
+            couette_dsmc__moments(s, sp, I, &n, u, &T);
+        }
         COUETTE_DSMC_MEMSET(o, 0, sizeof *o);
         o->y = couette_dsmc__layer_centre(s, I);
-        couette_dsmc__moments(s, sp, I, &n, u, &T);
         o->n = n; o->ux = u[0]; o->uy = u[1]; o->uz = u[2];
         o->T = T > 0 ? T / COUETTE_DSMC__TW : 0.0;
     }
@@ -2523,8 +2727,10 @@ static int couette_dsmc__spans(const couette_dsmc *s, couette_dsmc__span *r)
     r[n].off = s->off_rng; r[n].used = COUETTE_DSMC__NRNG * sizeof(uint64_t); r[n++].name = "RNG buffer";
     if (c->model == COUETTE_DSMC_BOLTZMANN) {
         for (sp = 1; sp <= 2; ++sp) {
-            r[n].off = s->off_idx[sp]; r[n].used = (size_t)(sp == 1 ? c->N1 : c->N2) * sizeof(int32_t); r[n++].name = "cell index";
-            r[n].off = s->off_start[sp]; r[n].used = (M + 1) * sizeof(int32_t); r[n++].name = "cell start";
+            const long np = sp == 1 ? c->N1 : c->N2;
+            r[n].off = s->off_idx[sp]; r[n].used = (size_t)(np + couette_dsmc__slack(np, c->layers)) * sizeof(int32_t);
+            r[n++].name = "cell lists";
+            r[n].off = s->off_start[sp]; r[n].used = 2 * M * sizeof(int32_t); r[n++].name = "cell starts and ends";
         }
         r[n].off = s->off_gmax; r[n].used = 2 * M * sizeof(double); r[n++].name = "g_max";
     }
@@ -2650,43 +2856,27 @@ static int couette_dsmc__check_state(couette_dsmc *s, const unsigned char *img, 
         }
         COUETTE_DSMC_MEMCPY(bytes + from, img + from, (size_t)s->block_size - from);
     }
-    /* Boltzmann cell starts (the pass below reads the index arrays through them):
-       from 0 to n, monotone, the unused last entry 0; all zero before the first
-       step and for an empty species, as is the index array at step 0 */
-    if (boltz)
-        for (sp = 1; sp <= 2; ++sp) {
-            const long n = sp == 1 ? c->N1 : c->N2;
-            const int32_t *st0 = COUETTE_DSMC__CPTR(s, s->off_start[sp], int32_t);
-            const int32_t *ix = COUETTE_DSMC__CPTR(s, s->off_idx[sp], int32_t);
-            int ok = st0[0] == 0 && st0[M + 1] == 0 && st0[M] == (s->step > 0 ? n : 0);
-            for (I = 0; ok && I < M; ++I) ok = st0[I] <= st0[I + 1] && (s->step > 0 || st0[I] == 0);
-            for (j = 0; ok && s->step == 0 && j < n; ++j) ok = ix[j] == 0;
-            if (!ok)
-                return couette_dsmc__why(msg, len, COUETTE_DSMC_EFORMAT,
-                                         "cell index arrays of species %d are not the particles sorted by cell (cell starts)", sp);
-        }
+    /* The Boltzmann cell lists (index and starts) are not checked: they are scratch,
+       made anew by every step before the collisions read them (from the particles'
+       cells and the per-step counts, which are checked below), so an image's are
+       never read. tests/fuzz_checkpoint.c loads images with them scrambled and
+       steps on bitwise as from the intact image. */
 
     /* Particles, one at a time: copied, inside the walls, velocities finite and under
        the cap (v_z = 0 in d = 2); tallied into the per-step moments as the pass does
-       (after step 0); in the Boltzmann mode matched with the cell lists as the
-       counting sort of couette_dsmc__cells fills them, its cursors kept in the
-       fields' memory (recomputed below). The image's hash advances alongside, four
-       words a particle: a chain of multiplies, it leaves the processor free for
-       the rest, which then costs next to nothing. */
+       (after step 0). The image's hash advances alongside, four words a particle: a
+       chain of multiplies, it leaves the processor free for the rest, which then
+       costs next to nothing. */
     for (sp = 1; sp <= 2; ++sp) {
         const long n = sp == 1 ? c->N1 : c->N2;
-        const int tally = s->step > 0, cells = boltz && s->step > 0 && n > 0;
-        const int32_t *st0 = boltz ? COUETTE_DSMC__CPTR(s, s->off_start[sp], int32_t) : 0;
-        const int32_t *ix = boltz ? COUETTE_DSMC__CPTR(s, s->off_idx[sp], int32_t) : 0;
+        const int tally = s->step > 0;
         const unsigned char *src[4];
-        long *cur = COUETTE_DSMC__PTR(s, s->off_lay[sp], long);
         uint64_t hh = *h_;
         size_t hp = *hw;
         couette_dsmc__pass_ctx P;
         couette_dsmc__ctx(s, sp, &P);
         for (k = 0; k < 4; ++k) src[k] = img + s->off_p[sp][k];
         COUETTE_DSMC_MEMSET(P.acc, 0, (size_t)(M + 1) * COUETTE_DSMC__ACC * sizeof(double));
-        if (cells) for (I = 0; I < M; ++I) cur[I] = st0[I];
         for (j = 0; j < n; ++j) {
             double y, x, v, w;
             if (hp + 4 <= words) {       /* always, the particles being 4 of the words */
@@ -2704,16 +2894,6 @@ static int couette_dsmc__check_state(couette_dsmc *s, const unsigned char *img, 
             if (c->d == 2 && w != 0)
                 return couette_dsmc__why(msg, len, COUETTE_DSMC_EFORMAT, "particle %ld of species %d: v_z = %g in d = 2", j, sp, w);
             if (tally) couette_dsmc__tally(&P, j, j + 1, 0);
-            if (cells) {
-                int J = (int)((y + P.h) * P.inv_dy);
-                long q;
-                if (J >= M) J = M - 1;
-                q = cur[J];
-                if (q >= st0[J + 1] || ix[q] != j)
-                    return couette_dsmc__why(msg, len, COUETTE_DSMC_EFORMAT,
-                                             "cell index arrays of species %d are not the particles sorted by cell (particle %ld)", sp, j);
-                cur[J] = q + 1;
-            }
         }
         *h_ = hh; *hw = hp;
         for (k = 0; k < 4; ++k) {              /* the padding after each array */
@@ -2776,8 +2956,8 @@ static int couette_dsmc__check_state(couette_dsmc *s, const unsigned char *img, 
     /* Derived from the particles, recomputed in s by the stepper's code (the tally
        above; init's accumulation at step 0) and compared with the image bitwise: the
        per-step moments, then the fields. In the Boltzmann mode the pass tallies
-       before the collisions, so only the counts are the particles'; the rest must be
-       finite and bounded. */
+       before the collisions (and the unsampled steps' flight only counts), so only
+       the counts are the particles'; the rest must be finite and bounded. */
     for (sp = 2; sp >= 1; --sp) {
         const size_t row = COUETTE_DSMC__ACC * sizeof(double);
         double *acc = COUETTE_DSMC__PTR(s, s->off_acc[sp], double);

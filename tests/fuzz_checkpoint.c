@@ -231,12 +231,6 @@ E(e_ref, COUETTE_DSMC__PTR(s, s->off_ref[2], couette_dsmc__ref)[0].sr += 1e-9)
 E(e_pad, pad(s, 0))
 E(e_pad_end, pad(s, 1))
 E(e_fill, s->fill = couette_xoshiro256_fill)
-E(e_idx_swap, { int32_t *x = COUETTE_DSMC__PTR(s, s->off_idx[2], int32_t), t = x[0]; x[0] = x[1]; x[1] = t; })
-E(e_idx_dup, { int32_t *x = COUETTE_DSMC__PTR(s, s->off_idx[2], int32_t); x[1] = x[0]; })
-E(e_idx_neg, COUETTE_DSMC__PTR(s, s->off_idx[2], int32_t)[4] = -1)
-E(e_idx_big, COUETTE_DSMC__PTR(s, s->off_idx[1], int32_t)[0] = (int32_t)s->cfg.N1)
-E(e_start, COUETTE_DSMC__PTR(s, s->off_start[2], int32_t)[3] += 1)
-E(e_start_top, COUETTE_DSMC__PTR(s, s->off_start[2], int32_t)[s->cfg.layers + 1] = 1)
 E(e_gmax_inf, COUETTE_DSMC__PTR(s, s->off_gmax, double)[2] = INFINITY)
 E(e_gmax_zero, COUETTE_DSMC__PTR(s, s->off_gmax, double)[3] = 0.0)
 E(e_gmax_huge, COUETTE_DSMC__PTR(s, s->off_gmax, double)[s->cfg.layers + 2] = 1e300)
@@ -303,13 +297,6 @@ static const target g_targets[] = {
     {"padding", e_pad, ANY, ANY, 3, "padding"},
     {"padding at the end", e_pad_end, ANY, ANY, 3, "padding"},
     {"callback pointer", e_fill, ANY, ANY, 3, "callback"},
-    {"index array not sorted", e_idx_swap, COUETTE_DSMC_BOLTZMANN, ANY, 3, "cell index arrays of species 2"},
-    {"index array with a duplicate", e_idx_dup, COUETTE_DSMC_BOLTZMANN, ANY, 3, "cell index arrays of species 2"},
-    {"index -1", e_idx_neg, COUETTE_DSMC_BOLTZMANN, ANY, 3, "cell index"},
-    {"index n (impurity)", e_idx_big, COUETTE_DSMC_BOLTZMANN, ANY, 3, "cell index"},
-    {"index array at step 0", e_idx_neg, COUETTE_DSMC_BOLTZMANN, ANY, 0, "cell index"},
-    {"cell start", e_start, COUETTE_DSMC_BOLTZMANN, ANY, 3, "cell index"},
-    {"unused cell start", e_start_top, COUETTE_DSMC_BOLTZMANN, ANY, 3, "cell index"},
     {"g_max = Inf", e_gmax_inf, COUETTE_DSMC_BOLTZMANN, ANY, 3, "g_max of cell 2"},
     {"g_max = 0", e_gmax_zero, COUETTE_DSMC_BOLTZMANN, ANY, 3, "g_max of cell 3"},
     {"g_max = 1e300", e_gmax_huge, COUETTE_DSMC_BOLTZMANN, ANY, 3, "g_max of cell 1 (impurity-gas)"},
@@ -339,7 +326,7 @@ static void test_targets(void)
             couette_dsmc *sim = (couette_dsmc *)&hits, *sim0 = sim;
             int st, st2;
             if ((T->model != ANY && T->model != B->c.model) || (T->d != ANY && T->d != B->c.d)) continue;
-            if (T->edit == e_v_cap || T->edit == e_idx_big) { if (B->c.N1 < 3) continue; }
+            if (T->edit == e_v_cap) { if (B->c.N1 < 3) continue; }
             if (T->edit == e_samples && B->img[T->snap] && ((couette_dsmc *)B->img[T->snap])->samples[0] == 0) continue;
             img = malloc(ck); mem = malloc(B->bytes);
             memcpy(img, B->img[T->snap], ck);
@@ -392,6 +379,64 @@ static void test_targets(void)
         }
         free(img); free(mem);
     }
+}
+
+/* ---- the Boltzmann cell lists are scratch ---- */
+/* Every step makes them anew before the collisions read them, so the check leaves an
+   image's alone: scrambled (random words, negative and huge entries, starts out of
+   order), the image loads and steps on bitwise as the intact one does (the lists'
+   memory aside, which holds whatever the last step left in its unused room). */
+static void zero_lists(couette_dsmc *s)
+{
+    int sp;
+    for (sp = 1; sp <= 2; ++sp) {
+        const long n = sp == 1 ? s->cfg.N1 : s->cfg.N2;
+        memset((char *)s + s->off_idx[sp], 0, (size_t)(n + couette_dsmc__slack(n, s->cfg.layers)) * sizeof(int32_t));
+        memset((char *)s + s->off_start[sp], 0, 2 * (size_t)(s->cfg.layers + 1) * sizeof(int32_t));
+    }
+}
+
+static void test_scratch_lists(void)
+{
+    int i, j, tried = 0;
+    char msg[MSG];
+    g_group = "cell lists";
+    for (i = 0; i < NBASE; ++i) {
+        base *B = g_base + i;
+        size_t ck = B->bytes + 8;
+        if (B->c.model != COUETTE_DSMC_BOLTZMANN) continue;
+        for (j = 0; j < NSNAP - 1; ++j) {
+            unsigned char *img = malloc(ck), *ma = malloc(B->bytes), *mb = malloc(B->bytes);
+            couette_dsmc *a = 0, *b = 0, *s = (couette_dsmc *)img;
+            int sp;
+            long k;
+            memcpy(img, B->img[j], ck);
+            for (sp = 1; sp <= 2; ++sp) {
+                const long n = sp == 1 ? s->cfg.N1 : s->cfg.N2, room = n + couette_dsmc__slack(n, s->cfg.layers);
+                int32_t *x = COUETTE_DSMC__PTR(s, s->off_idx[sp], int32_t), *st = COUETTE_DSMC__PTR(s, s->off_start[sp], int32_t);
+                for (k = 0; k < room; ++k) x[k] = (int32_t)(uint32_t)rnd();
+                x[0] = -1; if (room > 1) x[1] = INT32_MAX;
+                for (k = 0; k < 2 * (s->cfg.layers + 1); ++k) st[k] = (int32_t)(uint32_t)rnd();
+                st[0] = INT32_MIN;
+            }
+            rehash(img, B->bytes);
+            CHECK(couette_dsmc_checkpoint_check(img, ck, ma, B->bytes, msg, sizeof msg) == COUETTE_DSMC_OK &&
+                  couette_dsmc_checkpoint_load(img, ck, ma, B->bytes, 0, 0, &a) == COUETTE_DSMC_OK,
+                  "%s, step %ld, lists scrambled: refused (%s)", B->name, B->snap[j], msg);
+            CHECK(couette_dsmc_checkpoint_load(B->img[j], ck, mb, B->bytes, 0, 0, &b) == COUETTE_DSMC_OK, "%s: intact image", B->name);
+            if (a && b) {
+                couette_dsmc_advance(a, couette_dsmc_total_steps(a));
+                couette_dsmc_advance(b, couette_dsmc_total_steps(b));
+                zero_lists(a); zero_lists(b);
+                CHECK(memcmp(a, b, B->bytes) == 0, "%s, step %ld: the run from scrambled lists differs from the intact one",
+                      B->name, B->snap[j]);
+            }
+            ++tried;
+            free(img); free(ma); free(mb);
+        }
+    }
+    CHECK(tried > 0, "no Boltzmann image");
+    printf("%d Boltzmann images with their cell lists scrambled: loaded, and stepped on bitwise as the intact ones\n", tried);
 }
 
 /* ---- random corruptions ---- */
@@ -627,6 +672,7 @@ int main(int argc, char **argv)
     if (argc >= 2 && !strcmp(argv[1], "isolate")) return isolate(argc >= 3 ? atol(argv[2]) : 4000);
 #endif
     test_targets();
+    test_scratch_lists();
     test_fuzz(argc >= 2 ? atol(argv[1]) : 20000);
     for (i = 0; i < NBASE; ++i)
         for (j = 0; j < NSNAP; ++j) free(g_base[i].img[j]);

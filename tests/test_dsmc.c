@@ -654,18 +654,23 @@ static void test_theory(void)
 
 /* ---- Boltzmann mode ---- */
 
-/* the binary collision rule itself (couette_dsmc__normal_dir + couette_dsmc__kick, as
-   couette_dsmc__collide uses them): sigma is a unit vector with sigma . g > 0 and
-   <cos theta> = 2/3 (weight sigma . g on the half sphere); gas-gas collisions conserve
-   momentum to rounding and lose (1 - alpha^2) m_red (sigma.g)^2 / 2 of kinetic energy;
-   impurity-gas collisions reverse the impurity's normal relative velocity times alpha12
-   and leave its tangential velocity alone. */
+/* the binary collision rule itself (couette_dsmc__scatter + couette_dsmc__kick, as
+   couette_dsmc__collide uses them): kv = (sigma . g) sigma with sigma . g >= 0, and
+   sigma's law on the half sphere is the weight sigma . g: cos theta = sigma . g/|g|
+   has density 2 cos theta, i.e. cos^2 theta is uniform on [0, 1] (its mean 1/2, and
+   the fractions below 1/4, 1/2, 3/4 are 1/4, 1/2, 3/4), and the azimuth about g is
+   uniform (the mean of cos and sin of the angle against a fixed axis perpendicular to
+   g, and of cos 2 phi, vanish); gas-gas collisions conserve momentum to rounding and
+   lose (1 - alpha^2) m_red (sigma.g)^2 / 2 of kinetic energy; impurity-gas
+   collisions reverse the impurity's normal relative velocity times alpha12 and leave
+   its tangential velocity alone. */
 static void test_boltzmann_rule(void)
 {
     couette_dsmc_config c;
     couette_dsmc *s;
     void *mem;
-    double worst_e = 0, worst_p = 0, worst_E = 0, worst_r = 0, sum_ct = 0;
+    double worst_e = 0, worst_p = 0, worst_E = 0, worst_r = 0, sum_ct = 0, sum_c2 = 0, below[3] = {0, 0, 0};
+    double sum_cos = 0, sum_sin = 0, sum_cos2 = 0;
     int k, n = 20000, bad_dir = 0;
     g_group = "boltzmann";
     couette_dsmc_config_default(&c);
@@ -673,23 +678,39 @@ static void test_boltzmann_rule(void)
     s = make(&c, &mem);
     if (!s) { CHECK(0, "init"); return; }
     for (k = 0; k < n; ++k) {
-        double va[3], vb[3], g[3], gn, e[3], sg, alpha = 0.7, mu = 2.0, f, P0[3], E0, E1, dE, sgp;
+        double va[3], vb[3], g[3], gn, e[3], kv[3], sg, alpha = 0.7, mu = 2.0, f, P0[3], E0, E1, dE, sgp;
         double wa[3], ta[3];
         int i;
         for (i = 0; i < 3; ++i) { va[i] = couette_dsmc__normal(s); vb[i] = couette_dsmc__normal(s) + 0.5; }
         for (i = 0; i < 3; ++i) g[i] = va[i] - vb[i];
         gn = sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
-        sg = couette_dsmc__normal_dir(s, g, gn, e);
-        if (fabs(e[0] * e[0] + e[1] * e[1] + e[2] * e[2] - 1) > 2e-15) ++bad_dir;
-        if (!(sg >= 0) || fabs(sg - (e[0] * g[0] + e[1] * g[1] + e[2] * g[2])) > 1e-14 * gn) ++bad_dir;
-        sum_ct += sg / gn;
+        couette_dsmc__scatter(s, g[0], g[1], g[2], gn, kv);
+        sg = sqrt(kv[0] * kv[0] + kv[1] * kv[1] + kv[2] * kv[2]);     /* |kv| = sigma . g */
+        if (!(sg >= 0) || fabs(sg * sg - (kv[0] * g[0] + kv[1] * g[1] + kv[2] * g[2])) > 1e-14 * gn * gn) ++bad_dir;
+        for (i = 0; i < 3; ++i) e[i] = sg > 0 ? kv[i] / sg : 0;      /* sigma */
+        if (sg > 0) {
+            double ct = sg / gn, a[3], b[3], t, cp, sp;
+            sum_ct += ct;
+            sum_c2 += ct * ct;
+            for (i = 0; i < 3; ++i) below[i] += ct * ct < 0.25 * (i + 1);
+            /* azimuth: sigma's part perpendicular to g against a = z x g-hat, b = g-hat x a */
+            a[0] = -g[1]; a[1] = g[0]; a[2] = 0;
+            t = sqrt(a[0] * a[0] + a[1] * a[1]);
+            for (i = 0; i < 3; ++i) a[i] /= t;
+            b[0] = (g[1] * a[2] - g[2] * a[1]) / gn; b[1] = (g[2] * a[0] - g[0] * a[2]) / gn; b[2] = (g[0] * a[1] - g[1] * a[0]) / gn;
+            cp = e[0] * a[0] + e[1] * a[1] + e[2] * a[2];
+            sp = e[0] * b[0] + e[1] * b[1] + e[2] * b[2];
+            t = sqrt(cp * cp + sp * sp);
+            if (t > 0) { sum_cos += cp / t; sum_sin += sp / t; sum_cos2 += (cp * cp - sp * sp) / (t * t); }
+        }
+
         /* gas-gas, equal masses */
         for (i = 0; i < 3; ++i) P0[i] = va[i] + vb[i];
         E0 = 0.5 * (va[0] * va[0] + va[1] * va[1] + va[2] * va[2] + vb[0] * vb[0] + vb[1] * vb[1] + vb[2] * vb[2]);
         for (i = 0; i < 3; ++i) { wa[i] = va[i]; ta[i] = vb[i]; }
         f = 0.5 * (1 + alpha);
-        couette_dsmc__kick(wa, wa + 1, wa + 2, e, -f * sg);
-        couette_dsmc__kick(ta, ta + 1, ta + 2, e, f * sg);
+        couette_dsmc__kick(wa, wa + 1, wa + 2, kv, -f);
+        couette_dsmc__kick(ta, ta + 1, ta + 2, kv, f);
         E1 = 0.5 * (wa[0] * wa[0] + wa[1] * wa[1] + wa[2] * wa[2] + ta[0] * ta[0] + ta[1] * ta[1] + ta[2] * ta[2]);
         dE = (1 - alpha * alpha) * 0.25 * sg * sg;          /* m_red = 1/2 */
         for (i = 0; i < 3; ++i)
@@ -697,7 +718,7 @@ static void test_boltzmann_rule(void)
         if (fabs(E0 - E1 - dE) / E0 > worst_E) worst_E = fabs(E0 - E1 - dE) / E0;
         /* impurity (mass mu) against a gas particle that does not move */
         for (i = 0; i < 3; ++i) wa[i] = va[i];
-        couette_dsmc__kick(wa, wa + 1, wa + 2, e, -(1 + alpha) / (1 + mu) * sg);
+        couette_dsmc__kick(wa, wa + 1, wa + 2, kv, -(1 + alpha) / (1 + mu));
         sgp = (wa[0] - vb[0]) * e[0] + (wa[1] - vb[1]) * e[1] + (wa[2] - vb[2]) * e[2];
         /* with a frozen partner: sigma . g' = (sigma . g)(1 - (1 + alpha)/(1 + mu)) */
         if (fabs(sgp - sg * (1 - (1 + alpha) / (1 + mu))) > worst_r) worst_r = fabs(sgp - sg * (1 - (1 + alpha) / (1 + mu)));
@@ -706,12 +727,116 @@ static void test_boltzmann_rule(void)
             if (fabs(tw) > worst_e) worst_e = fabs(tw);
         }
     }
-    CHECK(bad_dir == 0, "%d collision normals not unit or not along sigma . g > 0", bad_dir);
+    CHECK(bad_dir == 0, "%d collision vectors not (sigma . g) sigma with sigma . g >= 0", bad_dir);
     CHECK(fabs(sum_ct / n - 2.0 / 3.0) < 4 * sqrt(1.0 / 18 / n), "<cos theta> = %.5f, hard spheres 2/3", sum_ct / n);
+    CHECK(fabs(sum_c2 / n - 0.5) < 4 * sqrt(1.0 / 12 / n), "<cos^2 theta> = %.5f, hard spheres 1/2", sum_c2 / n);
+    for (k = 0; k < 3; ++k)
+        CHECK(fabs(below[k] / n - 0.25 * (k + 1)) < 4 * sqrt(0.25 * (k + 1) * (0.75 - 0.25 * k) / n),
+              "P(cos^2 theta < %.2f) = %.5f, uniform %.2f", 0.25 * (k + 1), below[k] / n, 0.25 * (k + 1));
+    CHECK(fabs(sum_cos / n) < 4 * sqrt(0.5 / n) && fabs(sum_sin / n) < 4 * sqrt(0.5 / n) && fabs(sum_cos2 / n) < 4 * sqrt(0.5 / n),
+          "azimuth about g not uniform: <cos> %.4f, <sin> %.4f, <cos 2phi> %.4f", sum_cos / n, sum_sin / n, sum_cos2 / n);
     CHECK(worst_p < 1e-14, "momentum change in a gas-gas collision %g", worst_p);
     CHECK(worst_E < 1e-13, "energy loss differs from (1 - alpha^2) m_red (sigma.g)^2/2 by %g (relative)", worst_E);
     CHECK(worst_r < 1e-13 && worst_e < 1e-13, "impurity-gas collision: normal %g, tangential %g", worst_r, worst_e);
     free(mem);
+}
+
+/* The cell lists: the flight files each particle into its cell's list (with room
+   from the previous step's counts), the counting sort packs them; both must give each
+   cell its particles in increasing order. Checked against the particles' own cells
+   after flights from a sheared state, and with the rooms starved (the counts the
+   flight reads set to 0, so that nearly every list overflows into the next and the
+   sort takes over): a run starved so at every step is bitwise the normal one. */
+static int lists_ok(const couette_dsmc *s, int sp)
+{
+    const long n = sp == 1 ? s->cfg.N1 : s->cfg.N2;
+    const int M = s->cfg.layers;
+    const double *Y = COUETTE_DSMC__CPTR(s, s->off_p[sp][0], double);
+    const int32_t *idx = COUETTE_DSMC__CPTR(s, s->off_idx[sp], int32_t), *st = COUETTE_DSMC__CPTR(s, s->off_start[sp], int32_t);
+    const int32_t *en = st + (M + 1);
+    long total = 0;
+    int I;
+    for (I = 0; I < M; ++I) {
+        int32_t q;
+        if (st[I] < 0 || en[I] < st[I] || (I > 0 && st[I] < en[I - 1])) return 0;
+        for (q = st[I]; q < en[I]; ++q) {
+            const int32_t k = idx[q];
+            int J;
+            if (k < 0 || k >= n || (q > st[I] && k <= idx[q - 1])) return 0;
+            J = (int)((Y[k] + 0.5 * s->cfg.L) * (1.0 / s->dy));
+            if ((J < M ? J : M - 1) != I) return 0;
+        }
+        total += en[I] - st[I];
+    }
+    return total == n;
+}
+
+static const char *region(const couette_dsmc *s, size_t q)
+{
+    couette_dsmc__span r[32];
+    int n = couette_dsmc__spans(s, r), k;
+    for (k = n - 1; k >= 0; --k) if (q >= r[k].off) return r[k].name;
+    return "?";
+}
+
+static void starve(couette_dsmc *s)
+{
+    int sp, I;
+    for (sp = 1; sp <= 2; ++sp)
+        for (I = 0; I <= s->cfg.layers; ++I) COUETTE_DSMC__PTR(s, s->off_acc[sp], double)[COUETTE_DSMC__ACC * I] = 0;
+}
+
+static void test_boltzmann_lists(void)
+{
+    couette_dsmc_config c;
+    couette_dsmc *a, *b;
+    void *ma, *mb;
+    int step, bad = 0, over = 0, sp;
+    g_group = "boltzmann";
+    couette_dsmc_config_default(&c);
+    c.model = COUETTE_DSMC_BOLTZMANN; c.N2 = 20000; c.N1 = 3000; c.layers = 40; c.L = 4; c.U = 3; c.dt = 0.01;
+    c.t_transient = 1.0; c.t_average = 1.0; c.batches = 2; c.sample_every = 7; c.start_sheared = 1;
+    a = make(&c, &ma); b = make(&c, &mb);
+    if (!a || !b) { CHECK(0, "init"); free(ma); free(mb); return; }
+    for (step = 0; step < 120; ++step) {
+        couette_dsmc_advance(a, 1);
+        for (sp = 1; sp <= 2; ++sp) bad += !lists_ok(a, sp);
+        starve(b);
+        couette_dsmc_advance(b, 1);
+        for (sp = 1; sp <= 2; ++sp) bad += !lists_ok(b, sp);
+    }
+    CHECK(bad == 0, "%d cell lists (of 480) not their cells' particles in order", bad);
+    {   /* the starved flight does overflow (on a copy of the state) */
+        size_t nb = couette_dsmc_memory_size(&c);
+        couette_dsmc *t = (couette_dsmc *)malloc(nb);
+        if (t) {
+            memcpy(t, a, nb);
+            starve(t);
+            over = couette_dsmc__flight(t, 2);
+            CHECK(over == 1, "a starved flight reports no overflow");
+            couette_dsmc__cells(t, 2);
+            CHECK(lists_ok(t, 2), "the counting sort after an overflow");
+            free(t);
+        }
+    }
+    couette_dsmc_advance(a, 50);
+    for (step = 0; step < 50; ++step) { starve(b); couette_dsmc_advance(b, 1); }
+    {   /* bitwise the same run, lists aside (their unused room differs) */
+        long n2 = c.N2 + couette_dsmc__slack(c.N2, c.layers), n1 = c.N1 + couette_dsmc__slack(c.N1, c.layers);
+        memset((char *)a + a->off_idx[2], 0, (size_t)n2 * 4); memset((char *)b + b->off_idx[2], 0, (size_t)n2 * 4);
+        memset((char *)a + a->off_idx[1], 0, (size_t)n1 * 4); memset((char *)b + b->off_idx[1], 0, (size_t)n1 * 4);
+        starve(a); starve(b);
+        for (sp = 1; sp <= 2; ++sp) {
+            memset((char *)a + a->off_start[sp], 0, 2 * (size_t)(c.layers + 1) * 4);
+            memset((char *)b + b->off_start[sp], 0, 2 * (size_t)(c.layers + 1) * 4);
+        }
+        {
+            size_t q, nb = couette_dsmc_memory_size(&c);
+            for (q = 0; q < nb && ((char *)a)[q] == ((char *)b)[q]; ++q) {}
+            CHECK(q == nb, "a run with starved lists differs from the normal one (from byte %lu: %s)", (unsigned long)q, region(a, q));
+        }
+    }
+    free(ma); free(mb);
 }
 
 /* equilibrium collision frequency: each hard sphere collides nu_HS = n pi sigma^2 <g>
@@ -791,7 +916,13 @@ static void test_boltzmann_haff(void)
 /* shear viscosity of the elastic hard-sphere gas in the bulk of a weak Couette flow:
    Chapman-Enskog (second Sonine) eta = 1.016 x 5/(16 sigma^2) sqrt(m T/pi); in the
    units of the measurement (P_xy = -eta p a, a = du/ds, s = int nu2 dy) that is
-   1.016 (5/16) sqrt(2/pi) / (n sigma^2) = 1.016 x 5/3 = 1.6933 for alpha = 1. */
+   1.016 (5/16) sqrt(2/pi) / (n sigma^2) = 1.016 x 5/3 = 1.6933 for alpha = 1, at a
+   -> 0. The bulk here has a = 0.063, where the flow already thins: the kinetic
+   model's eta(a)/eta(0) is 0.986 there (couette_gas_solve), and the hard spheres'
+   measured mean is 1.6455 +- 0.0046 (24 seeds, 0.972 x CE; the stepper before the
+   issue-13 work gave 1.6547 +- 0.0036 over 12, the same within 1.6 sigma). So the
+   reference is CE times the model's thinning, and the allowance 3 standard errors
+   plus 2 % for the hard spheres' thinning differing from the model's. */
 static void test_boltzmann_viscosity(void)
 {
     couette_dsmc_config c;
@@ -809,8 +940,13 @@ static void test_boltzmann_viscosity(void)
     if (!s) { CHECK(0, "init"); return; }
     run_all(s);
     CHECK(couette_dsmc_measure(s, 0.5, &b) == COUETTE_DSMC_OK && b.eta.ok, "measure");
-    CHECK(fabs(b.eta.value / want - 1) < 0.02, "eta = %.4f +- %.4f, Chapman-Enskog %.4f (a = %.4f)", b.eta.value,
-          b.eta.err, want, b.a.value);
+    {
+        couette_gas g;
+        double thin = couette_gas_solve(3, 1.0, b.a.value, &g) == COUETTE_OK ? g.eta : 0;
+        CHECK(fabs(b.eta.value - want * thin) < 3 * b.eta.err + 0.02 * want,
+              "eta = %.4f +- %.4f, Chapman-Enskog %.4f x the model's thinning %.4f at a = %.4f", b.eta.value, b.eta.err, want,
+              thin, b.a.value);
+    }
     free(mem);
 }
 
@@ -1054,6 +1190,7 @@ int main(int argc, char **argv)
     test_error_bars();
     test_theory();
     test_boltzmann_rule();
+    test_boltzmann_lists();
     test_boltzmann_collisions();
     test_boltzmann_haff();
     test_boltzmann_viscosity();
