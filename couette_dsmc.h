@@ -199,7 +199,8 @@ typedef struct {
 COUETTE_DSMC_DEF int couette_dsmc_cells(const couette_dsmc *sim, int group);   /* cell count */
 COUETTE_DSMC_DEF int couette_dsmc_profile(const couette_dsmc *sim, int species, int batch, int group,
                                           couette_dsmc_cell *out);
-/* Instantaneous n, u, T per layer (the fields of the current step; P, q = 0). */
+/* Instantaneous n, u, T per layer (P, q = 0): kinetic mode, the moments the current
+   step's fields came from; Boltzmann mode, summed from the particles as they are. */
 COUETTE_DSMC_DEF int couette_dsmc_instant(const couette_dsmc *sim, int species, couette_dsmc_cell *out);
 
 /* Bulk measurement. value: from all samples; err: its standard error, a jackknife over
@@ -248,8 +249,9 @@ COUETTE_DSMC_DEF int couette_dsmc_profile_replicas(const couette_dsmc_config *c,
    what init and advance can build (the layout's offsets, the derived scalars, the step
    and sample counters, the generator's cursor, cached normal and state, the relaxation
    clocks, every particle inside the walls with finite velocities under a cap no run
-   reaches, the sampled moments, zero padding; the per-step moments, the fields and the
-   Boltzmann cell lists recomputed from the particles, bitwise; g_max bounded) and
+   reaches, the sampled moments, zero padding; the per-step moments and the fields
+   recomputed from the particles, bitwise; g_max bounded; the Boltzmann cell lists are
+   scratch, remade by every step before use, and not read) and
    refuses anything else with COUETTE_DSMC_EFORMAT, *sim untouched and mem holding no
    usable state. mem must not overlap buf. checkpoint_config checks the header only.
    checkpoint_check validates exactly as load does, in the memory load would use
@@ -427,9 +429,9 @@ struct couette_dsmc {
     uint64_t hz_sum[3], hz_next[3];  /* relaxation clock per species (see the pass), fixed point */
     size_t off_p[3][4];            /* particles: [species][y, vx, vy, vz] */
     size_t off_lay[3];             /* couette_dsmc__lay[layers] */
-    size_t off_ref[3];             /* couette_dsmc__ref[layers] */
+    size_t off_ref[3];             /* couette_dsmc__ref[layers + 1] (kinetic mode; none in the Boltzmann) */
     size_t off_acc[3];             /* per-step moments: [layers][ACC] */
-    size_t off_debt[3];            /* kinetic mode: relaxation noise to pay back, [layers + 1][DEBT] */
+    size_t off_debt[3];            /* kinetic mode: relaxation noise to pay back, [layers + 1][DEBT] (none in the Boltzmann) */
     size_t off_samp;               /* sampled moments: [batch][species 0..1][layers][NSAMP] */
     size_t off_step;               /* one sampling step's raw sums, [layers + 1][NSAMP]: zero between steps */
     size_t off_rng;                /* uint64_t[NRNG] */
@@ -470,6 +472,12 @@ COUETTE_DSMC_DEF const char *couette_dsmc_strerror(int status)
 #else
 #define COUETTE_DSMC__COLD
 #define COUETTE_DSMC__HOT_INLINE inline
+#endif
+/* a hint that the line at p will be written soon (no effect on the results) */
+#if defined(__GNUC__) || defined(__clang__)
+#define COUETTE_DSMC__PREFETCHW(p) __builtin_prefetch((p), 1)
+#else
+#define COUETTE_DSMC__PREFETCHW(p) ((void)0)
 #endif
 
 static uint64_t couette_dsmc__rotl(uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
@@ -648,6 +656,7 @@ static size_t couette_dsmc__round(size_t n)
 static size_t couette_dsmc__layout(const couette_dsmc_config *c, couette_dsmc *s)
 {
     size_t off = couette_dsmc__round(sizeof(couette_dsmc)), M = (size_t)c->layers + 1;   /* + 1: y = L/2 */
+    const int boltz = c->model == COUETTE_DSMC_BOLTZMANN;
     int sp, k;
     for (sp = 1; sp <= 2; ++sp) {
         size_t n = (size_t)(sp == 1 ? c->N1 : c->N2);
@@ -657,12 +666,12 @@ static size_t couette_dsmc__layout(const couette_dsmc_config *c, couette_dsmc *s
         }
         if (s) s->off_lay[sp] = off;
         off += couette_dsmc__round(M * sizeof(couette_dsmc__lay));
-        if (s) s->off_ref[sp] = off;
-        off += couette_dsmc__round(M * sizeof(couette_dsmc__ref));
+        if (s) s->off_ref[sp] = off;              /* (the relaxations' arrays: kinetic mode only) */
+        off += boltz ? 0 : couette_dsmc__round(M * sizeof(couette_dsmc__ref));
         if (s) s->off_acc[sp] = off;
         off += couette_dsmc__round(M * COUETTE_DSMC__ACC * sizeof(double));
         if (s) s->off_debt[sp] = off;
-        off += couette_dsmc__round(M * COUETTE_DSMC__DEBT * sizeof(double));
+        off += boltz ? 0 : couette_dsmc__round(M * COUETTE_DSMC__DEBT * sizeof(double));
     }
     if (s) s->off_samp = off;
     off += couette_dsmc__round((size_t)c->batches * 2 * M * COUETTE_DSMC__NSAMP * sizeof(double));
@@ -1556,6 +1565,7 @@ static int couette_dsmc__flight(couette_dsmc *s, int sp)
         for (; i < e; ++i) J[i] = couette_dsmc__fly_one(s, sp, &F, b + i);
         for (i = 0; i < e; ++i) {
             const int32_t q = end[J[i]]++;
+            COUETTE_DSMC__PREFETCHW(idx + (q + 32 < last ? q + 32 : last));
             idx[q < last ? q : last] = (int32_t)(b + i);
         }
     }
@@ -1624,11 +1634,6 @@ static COUETTE_DSMC__HOT_INLINE uint32_t couette_dsmc__index(couette_dsmc *s, ui
     return (uint32_t)(((couette_dsmc__u64(s) >> 32) * (uint64_t)n) >> 32);
 }
 
-#if defined(__GNUC__) || defined(__clang__)
-#define COUETTE_DSMC__PREFETCHW(p) __builtin_prefetch((p), 1)
-#else
-#define COUETTE_DSMC__PREFETCHW(p) ((void)0)
-#endif
 /* the cell lists of species sp by a counting sort, packed (no room between them) */
 static void couette_dsmc__cells(couette_dsmc *s, int sp)
 {
@@ -2638,9 +2643,10 @@ COUETTE_DSMC_DEF int couette_dsmc_checkpoint_save(const couette_dsmc *s, void *b
    a state init and advance can build. The image is copied into the caller's memory
    and checked there (no allocation): what is derived from the configuration must
    equal its recomputation, what is derived from the particles (the per-step moments,
-   the fields, the Boltzmann cell lists) is recomputed in place, by the stepper's own
-   code, and compared bitwise with the image; the rest is checked against the range
-   the stepper can produce.
+   the fields) is recomputed in place, by the stepper's own code, and compared bitwise
+   with the image; the rest is checked against the range the stepper can produce. The
+   Boltzmann cell lists are scratch: every step makes them before it reads them, so
+   the image's are never read and not checked.
    --------------------------------------------------------------------------------- */
 #if defined(__GNUC__) || defined(__clang__)
 #define COUETTE_DSMC__PRINTF(f, a) __attribute__((format(printf, f, a)))
@@ -2711,15 +2717,16 @@ static int couette_dsmc__spans(const couette_dsmc *s, couette_dsmc__span *r)
     static const char *const pn[4] = {"y", "v_x", "v_y", "v_z"};
     const couette_dsmc_config *c = &s->cfg;
     size_t M = (size_t)c->layers + 1;
+    const int boltz = c->model == COUETTE_DSMC_BOLTZMANN;
     int n = 0, sp, k;
     r[n].off = 0; r[n].used = sizeof(couette_dsmc); r[n++].name = "header";
     for (sp = 1; sp <= 2; ++sp) {
         size_t np = (size_t)(sp == 1 ? c->N1 : c->N2);
         for (k = 0; k < 4; ++k) { r[n].off = s->off_p[sp][k]; r[n].used = np * sizeof(double); r[n++].name = pn[k]; }
         r[n].off = s->off_lay[sp]; r[n].used = M * sizeof(couette_dsmc__lay); r[n++].name = "fields";
-        r[n].off = s->off_ref[sp]; r[n].used = M * sizeof(couette_dsmc__ref); r[n++].name = "reference fields";
+        r[n].off = s->off_ref[sp]; r[n].used = boltz ? 0 : M * sizeof(couette_dsmc__ref); r[n++].name = "reference fields";
         r[n].off = s->off_acc[sp]; r[n].used = M * COUETTE_DSMC__ACC * sizeof(double); r[n++].name = "per-step moments";
-        r[n].off = s->off_debt[sp]; r[n].used = M * COUETTE_DSMC__DEBT * sizeof(double); r[n++].name = "relaxation debt";
+        r[n].off = s->off_debt[sp]; r[n].used = boltz ? 0 : M * COUETTE_DSMC__DEBT * sizeof(double); r[n++].name = "relaxation debt";
     }
     r[n].off = s->off_samp; r[n].used = (size_t)c->batches * 2 * M * COUETTE_DSMC__NSAMP * sizeof(double);
     r[n++].name = "sampled moments";
@@ -2986,15 +2993,15 @@ static int couette_dsmc__check_state(couette_dsmc *s, const unsigned char *img, 
         }
         COUETTE_DSMC_MEMCPY(acc, ia, (size_t)(M + 1) * row);     /* the image's (stale) moments back */
     }
-    /* the relaxation debt (kinetic mode): finite and bounded, zero in the Boltzmann mode
-       and for the unused y = +L/2 entry; a correction of a map is none (0) or a scale
-       in [1/2, 2] of the model's f (checked below against the recomputed one) */
-    for (sp = 1; sp <= 2; ++sp) {
+    /* the relaxation debt (kinetic mode; the Boltzmann mode has none): finite and
+       bounded, zero for the unused y = +L/2 entry; a correction of a map is none (0)
+       or a scale in [1/2, 2] of the model's f (checked below against the recomputed one) */
+    for (sp = 1; sp <= 2 && !boltz; ++sp) {
         const double *q = COUETTE_DSMC__CPTR(s, s->off_debt[sp], double);
         const double nm = (double)(sp == 1 ? c->N1 : c->N2) * s->m[sp] * 4.0 * vcap;
         for (I = 0; I <= M; ++I, q += COUETTE_DSMC__DEBT) {
             int bad = 0;
-            if (boltz || I == M || (sp == 1 && c->N1 == 0)) {
+            if (I == M || (sp == 1 && c->N1 == 0)) {
                 for (k = 0; k < COUETTE_DSMC__DEBT; ++k) bad |= q[k] != 0;
             } else {
                 bad = !(couette_dsmc__within(q[0], nm) && couette_dsmc__within(q[1], nm) && couette_dsmc__within(q[2], nm) &&
@@ -3010,7 +3017,7 @@ static int couette_dsmc__check_state(couette_dsmc *s, const unsigned char *img, 
     }
     for (sp = 1; sp <= 2; ++sp) {
         COUETTE_DSMC_MEMSET(COUETTE_DSMC__PTR(s, s->off_lay[sp], char), 0, (size_t)(M + 1) * sizeof(couette_dsmc__lay));
-        COUETTE_DSMC_MEMSET(COUETTE_DSMC__PTR(s, s->off_ref[sp], char), 0, (size_t)(M + 1) * sizeof(couette_dsmc__ref));
+        if (!boltz) COUETTE_DSMC_MEMSET(COUETTE_DSMC__PTR(s, s->off_ref[sp], char), 0, (size_t)(M + 1) * sizeof(couette_dsmc__ref));
     }
     couette_dsmc__model_fields(s);
     if (!boltz)                  /* the stored corrections, each within [1/2, 2] of the model's f */
@@ -3029,8 +3036,8 @@ static int couette_dsmc__check_state(couette_dsmc *s, const unsigned char *img, 
         for (I = 0; I <= M; ++I)
             if (COUETTE_DSMC_MEMCMP(COUETTE_DSMC__PTR(s, s->off_lay[sp], couette_dsmc__lay) + I,
                                     (const char *)img + s->off_lay[sp] + I * sizeof(couette_dsmc__lay), sizeof(couette_dsmc__lay)) != 0 ||
-                COUETTE_DSMC_MEMCMP(COUETTE_DSMC__PTR(s, s->off_ref[sp], couette_dsmc__ref) + I,
-                                    (const char *)img + s->off_ref[sp] + I * sizeof(couette_dsmc__ref), sizeof(couette_dsmc__ref)) != 0)
+                (!boltz && COUETTE_DSMC_MEMCMP(COUETTE_DSMC__PTR(s, s->off_ref[sp], couette_dsmc__ref) + I,
+                                    (const char *)img + s->off_ref[sp] + I * sizeof(couette_dsmc__ref), sizeof(couette_dsmc__ref)) != 0))
                 return couette_dsmc__why(msg, len, COUETTE_DSMC_EFORMAT,
                                          "fields of species %d, layer %d, inconsistent with the particles", sp, I);
 

@@ -293,7 +293,7 @@ static const target g_targets[] = {
     {"per-step sum of v_x^2 above that of v^2", e_acc_xx, ANY, ANY, 3, "per-step moments of species 1"},
     {"layer field", e_lay, ANY, ANY, 3, "fields of species 2, layer 1"},
     {"layer field at y = +L/2", e_lay_top, ANY, ANY, 3, "fields of species 1"},
-    {"reference field", e_ref, ANY, ANY, 3, "fields of species 2, layer 0"},
+    {"reference field", e_ref, COUETTE_DSMC_KINETIC, ANY, 3, "fields of species 2, layer 0"},
     {"padding", e_pad, ANY, ANY, 3, "padding"},
     {"padding at the end", e_pad_end, ANY, ANY, 3, "padding"},
     {"callback pointer", e_fill, ANY, ANY, 3, "callback"},
