@@ -919,8 +919,8 @@ static void test_boltzmann_haff(void)
    1.016 (5/16) sqrt(2/pi) / (n sigma^2) = 1.016 x 5/3 = 1.6933 for alpha = 1, at a
    -> 0. The bulk here has a = 0.063, where the flow already thins: the kinetic
    model's eta(a)/eta(0) is 0.986 there (couette_gas_solve), and the hard spheres'
-   measured mean is 1.6455 +- 0.0046 (24 seeds, 0.972 x CE; the stepper before the
-   issue-13 work gave 1.6547 +- 0.0036 over 12, the same within 1.6 sigma). So the
+   measured mean is 1.6511 +- 0.0041 (36 seeds, 0.975 x CE; the stepper before the
+   issue-13 work gave 1.6506 +- 0.0036 over 24: 2 % was a coin toss). So the
    reference is CE times the model's thinning, and the allowance 3 standard errors
    plus 2 % for the hard spheres' thinning differing from the model's. */
 static void test_boltzmann_viscosity(void)
