@@ -1565,7 +1565,7 @@ static int couette_dsmc__flight(couette_dsmc *s, int sp)
         for (; i < e; ++i) J[i] = couette_dsmc__fly_one(s, sp, &F, b + i);
         for (i = 0; i < e; ++i) {
             const int32_t q = end[J[i]]++;
-            COUETTE_DSMC__PREFETCHW(idx + (q + 32 < last ? q + 32 : last));
+
             idx[q < last ? q : last] = (int32_t)(b + i);
         }
     }
