@@ -582,9 +582,13 @@ COUETTE_DSMC_DEF void couette_dsmc_config_default(couette_dsmc_config *c)
 }
 
 /* Boltzmann mode: the room the cell lists have beyond the n particles of a species,
-   2 sqrt(n M) entries (M layers): 2 sqrt(n/M) a cell, about 4 standard deviations of
-   a cell's count change in a step even when the flight reshuffles the cells
-   completely (Poisson: sqrt(n/M)); see couette_dsmc__flight */
+   2 sqrt(n M) entries (M layers), 2 sqrt(n/M) a cell (see couette_dsmc__flight). A
+   cell's count changes in a step by ~sqrt(2 f n/M), f the fraction of its particles
+   that leave it: on the SPARTA problem (f ~ 0.17) the room is 3.4 of those standard
+   deviations and ~5 % of the steps overflow (the counting sort then makes the lists);
+   where the flight reshuffles the cells (f ~ 1: the bench's Fig. 11 system at dt =
+   0.045, where particles cross two cells a step) nearly every step does, at dt =
+   0.003 on that system 5 of 200 did. */
 static long couette_dsmc__slack(long n, int M)
 {
     return n > 0 ? 2 * (long)COUETTE_DSMC_SQRT((double)n * (double)M) + M : 0;
