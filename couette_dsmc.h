@@ -1034,7 +1034,6 @@ static int couette_dsmc__layer(const couette_dsmc *s, double y)
     return I < 0 ? 0 : (I >= s->cfg.layers ? s->cfg.layers - 1 : I);
 }
 
-
 /* A relaxation happens at a time uniformly spread over the step (nu dt << 1): the new
    velocity is dragged over the rest of it, dt/2 on average, not over the whole step as
    the other particles are (that would be first order in dt: the relaxed particles too
@@ -1499,6 +1498,18 @@ static COUETTE_DSMC__HOT_INLINE void couette_dsmc__pass_body(couette_dsmc *s, in
    per-step moments are then the counts alone (couette_dsmc_instant counts the
    particles itself in this mode); sampling steps take the full pass and the sort.
    --------------------------------------------------------------------------------- */
+/* The cell lists' starts from the per-step counts with room m after each list, and
+   their ends set to the starts (the filing cursors) */
+static void couette_dsmc__list_starts(couette_dsmc *s, int sp, int32_t m)
+{
+    const int M = s->cfg.layers;
+    const double *acc = COUETTE_DSMC__CPTR(s, s->off_acc[sp], double);
+    int32_t *start = COUETTE_DSMC__PTR(s, s->off_start[sp], int32_t), *end = start + (M + 1);
+    int I;
+    start[0] = 0;
+    for (I = 0; I < M; ++I) { end[I] = start[I]; start[I + 1] = start[I] + (int32_t)acc[COUETTE_DSMC__ACC * I] + m; }
+}
+
 typedef struct { double *Y, *VX, *VY, *VZ, h, inv_dy, dt; int M; } couette_dsmc__fly_ctx;
 
 /* particle k's flight; returns its cell */
@@ -1540,8 +1551,7 @@ static int couette_dsmc__flight(couette_dsmc *s, int sp)
     F.Y = COUETTE_DSMC__PTR(s, s->off_p[sp][0], double); F.VX = COUETTE_DSMC__PTR(s, s->off_p[sp][1], double);
     F.VY = COUETTE_DSMC__PTR(s, s->off_p[sp][2], double); F.VZ = COUETTE_DSMC__PTR(s, s->off_p[sp][3], double);
     F.h = 0.5 * s->cfg.L; F.inv_dy = 1.0 / s->dy; F.dt = s->cfg.dt; F.M = M;
-    start[0] = 0;
-    for (I = 0; I < M; ++I) { end[I] = start[I]; start[I + 1] = start[I] + (int32_t)acc[COUETTE_DSMC__ACC * I] + m; }
+    couette_dsmc__list_starts(s, sp, m);
     for (b = 0; b < n; b += COUETTE_DSMC__BLOCK) {
         const int e = (int)(n - b < COUETTE_DSMC__BLOCK ? n - b : COUETTE_DSMC__BLOCK);
         int i = 0;
@@ -1569,7 +1579,6 @@ static int couette_dsmc__flight(couette_dsmc *s, int sp)
         for (; i < e; ++i) J[i] = couette_dsmc__fly_one(s, sp, &F, b + i);
         for (i = 0; i < e; ++i) {
             const int32_t q = end[J[i]]++;
-
             idx[q < last ? q : last] = (int32_t)(b + i);
         }
     }
@@ -1643,14 +1652,12 @@ static void couette_dsmc__cells(couette_dsmc *s, int sp)
 {
     const couette_dsmc_config *c = &s->cfg;
     long n = sp == 1 ? c->N1 : c->N2, k;
-    int M = c->layers, I;
+    int M = c->layers;
     const double *Y = COUETTE_DSMC__CPTR(s, s->off_p[sp][0], double);
-    const double *acc = COUETTE_DSMC__CPTR(s, s->off_acc[sp], double);
     int32_t *idx = COUETTE_DSMC__PTR(s, s->off_idx[sp], int32_t);
-    int32_t *start = COUETTE_DSMC__PTR(s, s->off_start[sp], int32_t), *end = start + (M + 1);
+    int32_t *end = COUETTE_DSMC__PTR(s, s->off_start[sp], int32_t) + (M + 1);
     double h = 0.5 * c->L, inv_dy = 1.0 / s->dy;
-    start[0] = 0;            /* the counts of the layers, from the pass's moments */
-    for (I = 0; I < M; ++I) { end[I] = start[I]; start[I + 1] = start[I] + (int32_t)acc[COUETTE_DSMC__ACC * I]; }
+    couette_dsmc__list_starts(s, sp, 0);     /* from the pass's counts */
     for (k = 0; k < n; ++k) {
         int J = (int)((Y[k] + h) * inv_dy);
         if (J >= M) J = M - 1;
@@ -1882,7 +1889,9 @@ COUETTE_DSMC_DEF int couette_dsmc_init(void *mem, size_t size, const couette_dsm
 COUETTE_DSMC_DEF long couette_dsmc_advance(couette_dsmc *s, long max_steps)
 {
     long done = 0;
+    int boltz;
     if (!s) return 0;
+    boltz = s->cfg.model == COUETTE_DSMC_BOLTZMANN;
     while (done < max_steps && s->step < s->steps_total) {
         double *samp = 0;
         long t = s->step + 1 - s->steps_transient;     /* step index within the averaging */
@@ -1895,10 +1904,9 @@ COUETTE_DSMC_DEF long couette_dsmc_advance(couette_dsmc *s, long max_steps)
         /* both modes sample at the middle of the flight (see the pass): the kinetic
            mode after relaxation and drag, the Boltzmann mode after the previous step's
            collisions, which are the states of the symmetric splitting either way */
-        if (s->cfg.model == COUETTE_DSMC_BOLTZMANN && !samp) {     /* flight and cell lists */
+        if (boltz && !samp) {                          /* flight and cell lists */
             if (couette_dsmc__flight(s, 2)) couette_dsmc__cells(s, 2);
             if (s->cfg.N1 && couette_dsmc__flight(s, 1)) couette_dsmc__cells(s, 1);
-            couette_dsmc__collide(s);
         } else {
             double *step = samp ? COUETTE_DSMC__PTR(s, s->off_step, double) : 0;
             couette_dsmc__pass(s, 2, step);
@@ -1907,12 +1915,12 @@ COUETTE_DSMC_DEF long couette_dsmc_advance(couette_dsmc *s, long max_steps)
                 couette_dsmc__pass(s, 1, step);
                 if (samp) couette_dsmc__centre_step(s, 1, samp);
             }
-            if (s->cfg.model == COUETTE_DSMC_BOLTZMANN) {    /* the pass was a free flight */
+            if (boltz) {                               /* the pass was a free flight */
                 couette_dsmc__cells(s, 2);
                 if (s->cfg.N1) couette_dsmc__cells(s, 1);
-                couette_dsmc__collide(s);
             }
         }
+        if (boltz) couette_dsmc__collide(s);
         couette_dsmc__fields(s);
         ++s->step;
         ++done;
