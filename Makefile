@@ -70,9 +70,9 @@ $(B)/test_simd: tests/simd_a.c tests/simd_b.c tests/simd_run.h $(DHDR) | $(B)
 	$(CC) $(CFLAGS) -std=c99 $(WARN) -o $@ tests/simd_a.c tests/simd_b.c $(LDLIBS)
 # the same for this CPU's widest loop, and for the AVX2 one (skipped on a CPU without)
 $(B)/test_simd_native: tests/simd_a.c tests/simd_b.c tests/simd_run.h $(DHDR) | $(B)
-	$(CC) $(CFLAGS) $(NATIVE) -DCOUETTE_DSMC_WIDE -std=c99 $(WARN) -o $@ tests/simd_a.c tests/simd_b.c $(LDLIBS)
+	$(CC) $(CFLAGS) $(NATIVE) -std=c99 $(WARN) -o $@ tests/simd_a.c tests/simd_b.c $(LDLIBS)
 $(B)/test_simd_avx2: tests/simd_a.c tests/simd_b.c tests/simd_run.h $(DHDR) | $(B)
-	$(CC) $(CFLAGS) -mavx2 -DCOUETTE_DSMC_WIDE -std=c99 $(WARN) -o $@ tests/simd_a.c tests/simd_b.c $(LDLIBS)
+	$(CC) $(CFLAGS) -mavx2 -std=c99 $(WARN) -o $@ tests/simd_a.c tests/simd_b.c $(LDLIBS)
 
 # C++ hosts: both headers as C++ (their _STATIC copy) against the C copy of
 # tests/cpp_ref.c, bitwise; $(CXX) at C++11, $(CLANGXX) at C++11 and C++17

@@ -161,10 +161,13 @@ typedef struct {
 COUETTE_DSMC_DEF void couette_dsmc_config_default(couette_dsmc_config *c);
 /* COUETTE_DSMC_OK, or COUETTE_DSMC_EINVAL with the reason written to msg (if given). */
 COUETTE_DSMC_DEF int couette_dsmc_config_check(const couette_dsmc_config *c, char *msg, size_t msglen);
-/* Bytes of caller memory the simulation needs (0 for an invalid configuration). */
+/* Bytes of caller memory the simulation needs (0 for an invalid configuration): the
+   state, and up to 63 bytes before it, where it starts at the block's first 64-byte
+   boundary (so that memory from plain malloc runs the vector loops at full speed). */
 COUETTE_DSMC_DEF size_t couette_dsmc_memory_size(const couette_dsmc_config *c);
 
-typedef struct couette_dsmc couette_dsmc;   /* lives inside the caller's memory */
+typedef struct couette_dsmc couette_dsmc;   /* lives inside the caller's memory, at its first
+                                               64-byte boundary (*sim, not always mem) */
 
 /* fill = NULL selects the built-in generator (xoshiro256**, seeded by c->seed, its
    state part of the simulation and of its checkpoints). */
@@ -253,7 +256,9 @@ COUETTE_DSMC_DEF int couette_dsmc_profile_replicas(const couette_dsmc_config *c,
    recomputed from the particles, bitwise; g_max bounded; the Boltzmann cell lists are
    scratch, remade by every step before use, and not read) and
    refuses anything else with COUETTE_DSMC_EFORMAT, *sim untouched and mem holding no
-   usable state. mem must not overlap buf. checkpoint_config checks the header only.
+   usable state. mem needs couette_dsmc_memory_size() of the image's configuration
+   (checkpoint_config gives it), the state going to its first 64-byte boundary as in
+   init; mem must not overlap buf. checkpoint_config checks the header only.
    checkpoint_check validates exactly as load does, in the memory load would use
    (overwritten), and writes the reason of a refusal to msg, e.g. "particle 17 of
    species 2 outside the walls (y = 1e+06)"; with mem = NULL it checks the header
@@ -289,17 +294,17 @@ COUETTE_DSMC_DEF void couette_xoshiro256_fill(void *g, uint64_t *buf, size_t n);
 #include <stdarg.h>
 #include <string.h>
 /* the particle loop takes two particles at a time in SSE2 where the compiler targets
-   it (all x86-64); with COUETTE_DSMC_WIDE defined it moves 4 (AVX2) or 8 (AVX-512F
-   with DQ) at a time where the build targets those (-mavx2, -march=native, ...);
-   COUETTE_DSMC_NO_SIMD selects the scalar loop. All give bitwise the same results:
-   each lane does the scalar path's operations in its order (no fused multiply-add),
-   the relaxation clock is an integer sum, and a vector that relaxes or meets a wall is
-   done by the scalar path. The wide moves are opt-in because they are slower where
-   they were measured: on a Sapphire Rapids Xeon, the Fig. 3 system at 4e5 particles
-   took 3.75 ns a particle-step with the SSE2 pairs and 5.2-5.5 ns with the AVX-512
-   moves (5.8 with AVX2), 4.3 against 6.0 ns at 4e6 (tests/bench_versions.sh; the
-   wide loads of just-stored particles and the per-lane fallbacks cost more than the
-   arithmetic they save in a loop bound by its scatter-adds). */
+   it (all x86-64), and moves 4 (AVX2) or 8 (AVX-512F) at a time where the build
+   targets those (-mavx2, -march=native, ...); COUETTE_DSMC_NO_WIDE keeps the SSE2
+   pairs, COUETTE_DSMC_NO_SIMD selects the scalar loop. All give bitwise the same
+   results: each lane does the scalar path's operations in its order (no fused
+   multiply-add), the relaxation clock is an integer sum, and a vector that relaxes or
+   meets a wall is done by the scalar path. Measured on Zen 5 (the Fig. 3 system, one
+   core, tests/bench_kinetic.c): 2.9 / 3.4 ns a particle-step at 4e5 / 4e6 particles
+   with the SSE2 pairs, 2.4 / 3.1 with the AVX-512 moves (3.8 / 4.4 and 3.5 / 4.2 in an
+   AVX2 build). The wide moves were opt-in before they read the layer fields as rows:
+   with a gather per field they were slower (5.2-5.5 against 3.75 ns on a Sapphire
+   Rapids Xeon, 6.4 against 4.5 on Zen 5). */
 /* COUETTE_DSMC_PAYBACK: which part of the relaxations' noise the kinetic mode pays
    back (couette_dsmc__correct): 0, none (the default: the plain kinetic-model DSMC,
    conserving momentum and energy only on average); 3, momentum and energy; 2, the
@@ -322,10 +327,10 @@ COUETTE_DSMC_DEF void couette_xoshiro256_fill(void *g, uint64_t *buf, size_t n);
 #else
 #define COUETTE_DSMC__SSE2 0
 #endif
-#if COUETTE_DSMC__SSE2 && defined(COUETTE_DSMC_WIDE) && defined(__AVX512F__) && defined(__AVX512DQ__)
+#if COUETTE_DSMC__SSE2 && !defined(COUETTE_DSMC_NO_WIDE) && defined(__AVX512F__)
 #define COUETTE_DSMC__WIDE 8
 #include <immintrin.h>
-#elif COUETTE_DSMC__SSE2 && defined(COUETTE_DSMC_WIDE) && defined(__AVX2__)
+#elif COUETTE_DSMC__SSE2 && !defined(COUETTE_DSMC_NO_WIDE) && defined(__AVX2__)
 #define COUETTE_DSMC__WIDE 4
 #include <immintrin.h>
 #else
@@ -700,7 +705,17 @@ static size_t couette_dsmc__layout(const couette_dsmc_config *c, couette_dsmc *s
 COUETTE_DSMC_DEF size_t couette_dsmc_memory_size(const couette_dsmc_config *c)
 {
     if (couette_dsmc_config_check(c, 0, 0) != COUETTE_DSMC_OK) return 0;
-    return couette_dsmc__layout(c, 0);
+    return couette_dsmc__layout(c, 0) + (COUETTE_DSMC__ALIGN - 1);
+}
+
+/* The state's place in the caller's block: its first ALIGN-byte boundary, mem + gap.
+   The arrays sit at multiples of ALIGN from the state, so from the boundary every
+   vector load of the particle loops stays within a cache line: from malloc's 16-byte
+   alignment the 64-byte loads and stores split lines (measured, the kinetic step at
+   4e5 / 4e6 particles on Zen 5: 2.9 / 4.0 ns a particle-step there, 2.4 / 3.1 here). */
+static size_t couette_dsmc__gap(const void *mem)
+{
+    return (size_t)((COUETTE_DSMC__ALIGN - (uintptr_t)mem % COUETTE_DSMC__ALIGN) % COUETTE_DSMC__ALIGN);
 }
 
 /* ---------------------------------------------------------------------------------
@@ -1180,70 +1195,83 @@ static COUETTE_DSMC__HOT_INLINE int couette_dsmc__move_two(couette_dsmc__pass_ct
 }
 #endif
 
+#if COUETTE_DSMC__WIDE
+/* Particles from k on, W at a time (W = 8 AVX-512 or 4 AVX2 lanes), up to e or the
+   first group in which one relaxes or meets a wall (left unchanged: the caller takes
+   the scalar path for it); returns where it stopped. The layer fields are read as
+   rows, (f, gx, gy, gz) one 32-byte load a particle, and transposed into lanes (a
+   gather of each field was slower: 6.4 against 4.5 ns a particle-step on Zen 5, where
+   gathers are microcoded loads); the clock's hazards are summed one particle after
+   the other in integers, as the scalar path does (the sums only grow, so the last
+   one decides), then the scalar path's drag and flight lane by lane. */
+static long couette_dsmc__move_wide(couette_dsmc__pass_ctx *P, long k, long e)
+{
+    enum { W = COUETTE_DSMC__WIDE };
+    const couette_dsmc__lay *const F = P->F;
+    double *const Y = P->Y, *const VX = P->VX, *const VY = P->VY, *const VZ = P->VZ;
+    const uint64_t E = P->E;
+    uint64_t hz0 = P->hz;
+    const couette_dsmc__lay *L[W];
+    int32_t J[W];
+    int i;
 #if COUETTE_DSMC__WIDE == 8
-/* Particles k..k+7 in AVX-512 lanes, when none relaxes nor meets a wall (otherwise it
-   returns 0 having changed nothing): the layer fields by gathers (the field struct is
-   5 words), the clock's prefix sum over the lanes in integers (exact, so equal to the
-   sequential sums), then the scalar path's drag and flight lane by lane. */
-static COUETTE_DSMC__HOT_INLINE int couette_dsmc__move_wide(couette_dsmc__pass_ctx *P, long k)
-{
-    const __m512d H = _mm512_set1_pd(P->h);
-    const __m512d y = _mm512_loadu_pd(P->Y + k);
-    const __m512i I = _mm512_cvtepi32_epi64(_mm512_cvttpd_epi32(_mm512_mul_pd(_mm512_add_pd(y, H), _mm512_set1_pd(P->inv_dy))));
-    const __m512i W = _mm512_add_epi64(_mm512_slli_epi64(I, 2), I);          /* 5 words a layer */
-    const double *F = (const double *)P->F;
-    const __m512i lam = _mm512_i64gather_epi64(W, (const long long *)(F + 4), 8);
-    const __m512i zero = _mm512_setzero_si512();
-    __m512i hz = lam;                                                        /* prefix sums */
-    __m512d f, x, v, w, yn;
-    hz = _mm512_add_epi64(hz, _mm512_alignr_epi64(hz, zero, 7));
-    hz = _mm512_add_epi64(hz, _mm512_alignr_epi64(hz, zero, 6));
-    hz = _mm512_add_epi64(hz, _mm512_alignr_epi64(hz, zero, 4));
-    hz = _mm512_add_epi64(hz, _mm512_set1_epi64((long long)P->hz));
-    if (_mm512_cmpgt_epu64_mask(hz, _mm512_set1_epi64((long long)P->E))) return 0;
-    f = _mm512_i64gather_pd(W, F, 8);
-    v = _mm512_add_pd(_mm512_mul_pd(f, _mm512_loadu_pd(P->VY + k)), _mm512_i64gather_pd(W, F + 2, 8));
-    yn = _mm512_add_pd(y, _mm512_mul_pd(v, _mm512_set1_pd(P->dt)));
-    if (_mm512_cmp_pd_mask(_mm512_abs_pd(yn), H, _CMP_GT_OQ)) return 0;
-    x = _mm512_add_pd(_mm512_mul_pd(f, _mm512_loadu_pd(P->VX + k)), _mm512_i64gather_pd(W, F + 1, 8));
-    w = _mm512_add_pd(_mm512_mul_pd(f, _mm512_loadu_pd(P->VZ + k)), _mm512_i64gather_pd(W, F + 3, 8));
-    P->hz = (uint64_t)_mm_extract_epi64(_mm512_extracti64x2_epi64(hz, 3), 1);   /* the last lane's sum */
-    _mm512_storeu_pd(P->Y + k, yn); _mm512_storeu_pd(P->VX + k, x);
-    _mm512_storeu_pd(P->VY + k, v); _mm512_storeu_pd(P->VZ + k, w);
-    return 1;
-}
-#elif COUETTE_DSMC__WIDE == 4
-/* Particles k..k+3 in AVX2 lanes, as the AVX-512 path (see there) */
-static COUETTE_DSMC__HOT_INLINE int couette_dsmc__move_wide(couette_dsmc__pass_ctx *P, long k)
-{
-    const __m256d H = _mm256_set1_pd(P->h);
-    const __m256d y = _mm256_loadu_pd(P->Y + k);
-    const __m256i I = _mm256_cvtepi32_epi64(_mm256_cvttpd_epi32(_mm256_mul_pd(_mm256_add_pd(y, H), _mm256_set1_pd(P->inv_dy))));
-    const __m256i W = _mm256_add_epi64(_mm256_slli_epi64(I, 2), I);
-    const double *F = (const double *)P->F;
-    const __m256i lam = _mm256_i64gather_epi64((const long long *)(F + 4), W, 8);
-    __m256i hz = lam, t;
-    __m256d f, x, v, w, yn, mask;
-    /* prefix sum over 4 lanes: shift by one lane, then by two (within and across the
-       128-bit halves) */
-    t = _mm256_permute4x64_epi64(hz, 0x90);                 /* (h0, h0, h1, h2) */
-    hz = _mm256_add_epi64(hz, _mm256_blend_epi32(t, _mm256_setzero_si256(), 0x03));
-    t = _mm256_permute4x64_epi64(hz, 0x40);                 /* (h0, h0, h0, h1) */
-    hz = _mm256_add_epi64(hz, _mm256_blend_epi32(t, _mm256_setzero_si256(), 0x0f));
-    hz = _mm256_add_epi64(hz, _mm256_set1_epi64x((long long)P->hz));
-    /* values stay below 2^63 (see COUETTE_DSMC__HZ): a signed compare is exact */
-    if (_mm256_movemask_pd(_mm256_castsi256_pd(_mm256_cmpgt_epi64(hz, _mm256_set1_epi64x((long long)P->E))))) return 0;
-    f = _mm256_i64gather_pd(F, W, 8);
-    v = _mm256_add_pd(_mm256_mul_pd(f, _mm256_loadu_pd(P->VY + k)), _mm256_i64gather_pd(F + 2, W, 8));
-    yn = _mm256_add_pd(y, _mm256_mul_pd(v, _mm256_set1_pd(P->dt)));
-    mask = _mm256_cmp_pd(_mm256_andnot_pd(_mm256_set1_pd(-0.0), yn), H, _CMP_GT_OQ);
-    if (_mm256_movemask_pd(mask)) return 0;
-    x = _mm256_add_pd(_mm256_mul_pd(f, _mm256_loadu_pd(P->VX + k)), _mm256_i64gather_pd(F + 1, W, 8));
-    w = _mm256_add_pd(_mm256_mul_pd(f, _mm256_loadu_pd(P->VZ + k)), _mm256_i64gather_pd(F + 3, W, 8));
-    P->hz = (uint64_t)_mm256_extract_epi64(hz, 3);
-    _mm256_storeu_pd(P->Y + k, yn); _mm256_storeu_pd(P->VX + k, x);
-    _mm256_storeu_pd(P->VY + k, v); _mm256_storeu_pd(P->VZ + k, w);
-    return 1;
+    const __m512d H = _mm512_set1_pd(P->h), INV = _mm512_set1_pd(P->inv_dy), DT = _mm512_set1_pd(P->dt);
+    const __m512i iA = _mm512_set_epi64(13, 12, 5, 4, 9, 8, 1, 0), iB = _mm512_set_epi64(15, 14, 7, 6, 11, 10, 3, 2);
+    for (; k + W <= e; k += W) {
+        const __m512d y = _mm512_loadu_pd(Y + k);
+        __m512d r[4], t[4], f, gx, gy, gz, x, v, w, yn;
+        uint64_t hz = hz0;
+        _mm256_storeu_si256((__m256i *)(void *)J, _mm512_cvttpd_epi32(_mm512_mul_pd(_mm512_add_pd(y, H), INV)));
+        for (i = 0; i < W; ++i) {                    /* y in [-h, h]: J in [0, M] */
+            L[i] = F + (uint32_t)J[i];
+            hz += L[i]->lam;
+        }
+        if (hz > E) break;
+        for (i = 0; i < 4; ++i)                      /* particles i | i + 4: (f gx gy gz | f gx gy gz) */
+            r[i] = _mm512_insertf64x4(_mm512_castpd256_pd512(_mm256_loadu_pd(&L[i]->f)), _mm256_loadu_pd(&L[i + 4]->f), 1);
+        t[0] = _mm512_unpacklo_pd(r[0], r[1]); t[1] = _mm512_unpackhi_pd(r[0], r[1]);   /* (f0 f1 | gy0 gy1 | f4 f5 | gy4 gy5), */
+        t[2] = _mm512_unpacklo_pd(r[2], r[3]); t[3] = _mm512_unpackhi_pd(r[2], r[3]);   /* (gx0 gx1 | gz0 gz1 | ...), 2 3 6 7 */
+        f = _mm512_permutex2var_pd(t[0], iA, t[2]); gy = _mm512_permutex2var_pd(t[0], iB, t[2]);
+        gx = _mm512_permutex2var_pd(t[1], iA, t[3]); gz = _mm512_permutex2var_pd(t[1], iB, t[3]);
+        v = _mm512_add_pd(_mm512_mul_pd(f, _mm512_loadu_pd(VY + k)), gy);
+        yn = _mm512_add_pd(y, _mm512_mul_pd(v, DT));
+        if (_mm512_cmp_pd_mask(_mm512_abs_pd(yn), H, _CMP_GT_OQ)) break;
+        x = _mm512_add_pd(_mm512_mul_pd(f, _mm512_loadu_pd(VX + k)), gx);
+        w = _mm512_add_pd(_mm512_mul_pd(f, _mm512_loadu_pd(VZ + k)), gz);
+        _mm512_storeu_pd(Y + k, yn); _mm512_storeu_pd(VX + k, x);
+        _mm512_storeu_pd(VY + k, v); _mm512_storeu_pd(VZ + k, w);
+        hz0 = hz;
+    }
+#else
+    const __m256d H = _mm256_set1_pd(P->h), INV = _mm256_set1_pd(P->inv_dy), DT = _mm256_set1_pd(P->dt);
+    const __m256d SIGN = _mm256_set1_pd(-0.0);
+    for (; k + W <= e; k += W) {
+        const __m256d y = _mm256_loadu_pd(Y + k);
+        __m256d r[4], t[4], f, gx, gy, gz, x, v, w, yn;
+        uint64_t hz = hz0;
+        _mm_storeu_si128((__m128i *)(void *)J, _mm256_cvttpd_epi32(_mm256_mul_pd(_mm256_add_pd(y, H), INV)));
+        for (i = 0; i < W; ++i) {
+            L[i] = F + (uint32_t)J[i];
+            hz += L[i]->lam;
+        }
+        if (hz > E) break;
+        for (i = 0; i < 4; ++i) r[i] = _mm256_loadu_pd(&L[i]->f);                       /* (f gx gy gz) of particle i */
+        t[0] = _mm256_unpacklo_pd(r[0], r[1]); t[1] = _mm256_unpackhi_pd(r[0], r[1]);   /* (f0 f1 gy0 gy1), (gx0 gx1 gz0 gz1) */
+        t[2] = _mm256_unpacklo_pd(r[2], r[3]); t[3] = _mm256_unpackhi_pd(r[2], r[3]);
+        f = _mm256_permute2f128_pd(t[0], t[2], 0x20); gy = _mm256_permute2f128_pd(t[0], t[2], 0x31);
+        gx = _mm256_permute2f128_pd(t[1], t[3], 0x20); gz = _mm256_permute2f128_pd(t[1], t[3], 0x31);
+        v = _mm256_add_pd(_mm256_mul_pd(f, _mm256_loadu_pd(VY + k)), gy);
+        yn = _mm256_add_pd(y, _mm256_mul_pd(v, DT));
+        if (_mm256_movemask_pd(_mm256_cmp_pd(_mm256_andnot_pd(SIGN, yn), H, _CMP_GT_OQ))) break;
+        x = _mm256_add_pd(_mm256_mul_pd(f, _mm256_loadu_pd(VX + k)), gx);
+        w = _mm256_add_pd(_mm256_mul_pd(f, _mm256_loadu_pd(VZ + k)), gz);
+        _mm256_storeu_pd(Y + k, yn); _mm256_storeu_pd(VX + k, x);
+        _mm256_storeu_pd(VY + k, v); _mm256_storeu_pd(VZ + k, w);
+        hz0 = hz;
+    }
+#endif
+    P->hz = hz0;
+    return k;
 }
 #endif
 
@@ -1451,15 +1479,14 @@ static COUETTE_DSMC__HOT_INLINE void couette_dsmc__pass_body(couette_dsmc *s, in
         P.wb = (int)((b / COUETTE_DSMC__BLOCK) & 1);
         P.wn[P.wb] = 0;
 #if COUETTE_DSMC__WIDE
-        for (; k + COUETTE_DSMC__WIDE <= e; k += COUETTE_DSMC__WIDE)
-            if (!couette_dsmc__move_wide(&P, k)) {
-                long j;
-                for (j = k; j < k + COUETTE_DSMC__WIDE; j += 2)
-                    if (!couette_dsmc__move_two(&P, j)) {
-                        couette_dsmc__move_one(&P, j, sampling);
-                        couette_dsmc__move_one(&P, j + 1, sampling);
-                    }
-            }
+        while ((k = couette_dsmc__move_wide(&P, k, e)) + COUETTE_DSMC__WIDE <= e) {   /* group k stopped it */
+            const long g = k + COUETTE_DSMC__WIDE;
+            for (; k < g; k += 2)
+                if (!couette_dsmc__move_two(&P, k)) {
+                    couette_dsmc__move_one(&P, k, sampling);
+                    couette_dsmc__move_one(&P, k + 1, sampling);
+                }
+        }
 #endif
 #if COUETTE_DSMC__SSE2
         for (; k + 1 < e; k += 2)
@@ -1833,14 +1860,15 @@ static double couette_dsmc__gmax0(const couette_dsmc_config *c, int sp)
 COUETTE_DSMC_DEF int couette_dsmc_init(void *mem, size_t size, const couette_dsmc_config *c,
                                        couette_dsmc_fill_fn fill, void *fill_state, couette_dsmc **out)
 {
-    couette_dsmc *s = (couette_dsmc *)mem;
-    size_t need;
+    couette_dsmc *s;
+    size_t need, gap = couette_dsmc__gap(mem);
     int sp;
     long k;
     if (!mem || !out || couette_dsmc_config_check(c, 0, 0) != COUETTE_DSMC_OK) return COUETTE_DSMC_EINVAL;
     need = couette_dsmc__layout(c, 0);
-    if (size < need) return COUETTE_DSMC_ENOMEM;
-    COUETTE_DSMC_MEMSET(mem, 0, need);
+    if (size < gap || size - gap < need) return COUETTE_DSMC_ENOMEM;
+    s = (couette_dsmc *)(void *)((char *)mem + gap);
+    COUETTE_DSMC_MEMSET(s, 0, need);
     s->magic = COUETTE_DSMC__MAGIC;
     s->version = COUETTE_DSMC_FORMAT_VERSION;
     s->block_size = need;
@@ -3084,25 +3112,27 @@ static int couette_dsmc__validate(const void *buf, size_t size, void *mem, size_
     couette_dsmc hdr;
     const unsigned char *img = (const unsigned char *)buf;
     uint64_t h = COUETTE_DSMC__HASH0, want;
-    size_t hw = 0;
+    size_t hw = 0, gap = couette_dsmc__gap(mem);
+    couette_dsmc *s = mem ? (couette_dsmc *)(void *)((char *)mem + gap) : 0;
     int st = couette_dsmc__check_header(buf, size, &hdr, !mem, msg, len);
     if (st != COUETTE_DSMC_OK) return st;
     if (!mem) return couette_dsmc__why(msg, len, COUETTE_DSMC_EINVAL, "header valid; no memory given to check the state in");
-    if (memsize < hdr.block_size)
-        return couette_dsmc__why(msg, len, COUETTE_DSMC_ENOMEM, "%llu bytes of memory, the state needs %llu",
-                                 (unsigned long long)memsize, (unsigned long long)hdr.block_size);
+    if (memsize < gap || memsize - gap < hdr.block_size)
+        return couette_dsmc__why(msg, len, COUETTE_DSMC_ENOMEM, "%llu bytes of memory, the state needs %llu (at this "
+                                 "block's 64-byte boundary, %llu bytes in)", (unsigned long long)memsize,
+                                 (unsigned long long)(hdr.block_size + gap), (unsigned long long)gap);
     {
         uintptr_t a = (uintptr_t)buf, m = (uintptr_t)mem;
-        if (m < a + size && a < m + (size_t)hdr.block_size)
+        if (m < a + size && a < m + gap + (size_t)hdr.block_size)
             return couette_dsmc__why(msg, len, COUETTE_DSMC_EINVAL, "the memory overlaps the image");
     }
-    COUETTE_DSMC_MEMCPY(mem, &hdr, sizeof hdr);
-    st = couette_dsmc__check_state((couette_dsmc *)mem, img, &h, &hw, msg, len);
+    COUETTE_DSMC_MEMCPY(s, &hdr, sizeof hdr);
+    st = couette_dsmc__check_state(s, img, &h, &hw, msg, len);
     h = couette_dsmc__hash_words(h, img + 8 * hw, (size_t)hdr.block_size / 8 - hw);
     COUETTE_DSMC_MEMCPY(&want, img + hdr.block_size, 8);
     if (couette_dsmc__hash_end(h, img, (size_t)hdr.block_size) != want)
         st = couette_dsmc__why(msg, len, COUETTE_DSMC_EFORMAT, "checksum mismatch (corrupted)");
-    if (st != COUETTE_DSMC_OK) ((couette_dsmc *)mem)->magic = 0;   /* no usable state */
+    if (st != COUETTE_DSMC_OK) s->magic = 0;   /* no usable state */
     return st;
 }
 
@@ -3128,7 +3158,7 @@ COUETTE_DSMC_DEF int couette_dsmc_checkpoint_load(const void *buf, size_t size, 
     couette_dsmc *s;
     int st = couette_dsmc__validate(buf, size, out ? mem : 0, memsize, 0, 0);
     if (st != COUETTE_DSMC_OK) return st;
-    s = (couette_dsmc *)mem;
+    s = (couette_dsmc *)(void *)((char *)mem + couette_dsmc__gap(mem));
     s->fill = fill;
     s->fill_state = fill_state;
     *out = s;

@@ -50,7 +50,8 @@
 typedef struct {
     const char *name;
     couette_dsmc_config c;
-    size_t bytes;                   /* block */
+    size_t bytes;                   /* the state (block_size) */
+    size_t memsize;                 /* couette_dsmc_memory_size: the state and its alignment room */
     long snap[NSNAP];               /* steps of the images */
     unsigned char *img[NSNAP];      /* block + checksum */
 } base;
@@ -60,6 +61,12 @@ static couette_xoshiro256 g_rng;
 
 static uint64_t rnd(void) { uint64_t x; couette_xoshiro256_fill(&g_rng, &x, 1); return x; }
 static long rndn(long n) { return (long)(rnd() % (uint64_t)n); }
+
+/* where the state lives in a block of caller memory: its first 64-byte boundary */
+static couette_dsmc *state_in(void *mem)
+{
+    return (couette_dsmc *)(void *)((char *)mem + couette_dsmc__gap(mem));
+}
 
 static void rehash(unsigned char *img, size_t bytes)
 {
@@ -92,7 +99,10 @@ static void configs(void)
     c.N2 = 150; c.N1 = 40; c.layers = 3; c.t_transient = 0; c.t_average = 0.15; c.batches = 2;
     c.sample_every = 1; c.seed = 10;
     g_base[5].name = "kinetic no transient"; g_base[5].c = c;
-    for (i = 0; i < NBASE; ++i) g_base[i].bytes = couette_dsmc_memory_size(&g_base[i].c);
+    for (i = 0; i < NBASE; ++i) {
+        g_base[i].memsize = couette_dsmc_memory_size(&g_base[i].c);
+        g_base[i].bytes = g_base[i].memsize - (COUETTE_DSMC__ALIGN - 1);
+    }
 }
 
 static couette_dsmc *make(const couette_dsmc_config *c, void **mem)
@@ -136,7 +146,7 @@ static void test_runs(void)
         unsigned char *img;
         long total, step, bad = 0;
         char msg[MSG];
-        mc = malloc(B->bytes);
+        mc = malloc(B->memsize);
         if (!a || !mc) { CHECK(0, "%s: init", B->name); free(ma); free(mc); continue; }
         total = couette_dsmc_total_steps(a);
         B->snap[0] = 0; B->snap[1] = a->steps_transient / 2; B->snap[2] = a->steps_transient + 2 * B->c.sample_every;
@@ -146,8 +156,8 @@ static void test_runs(void)
         for (step = 0; step <= total; ++step) {
             int st;
             couette_dsmc_checkpoint_save(a, img, ck);
-            st = couette_dsmc_checkpoint_check(img, ck, mc, B->bytes, msg, sizeof msg);
-            if (st != COUETTE_DSMC_OK || memcmp(mc, img, B->bytes) != 0) {
+            st = couette_dsmc_checkpoint_check(img, ck, mc, B->memsize, msg, sizeof msg);
+            if (st != COUETTE_DSMC_OK || memcmp(state_in(mc), img, B->bytes) != 0) {
                 if (bad++ < 3) CHECK(0, "%s: the state at step %ld refused: %s", B->name, step, msg);
             }
             for (j = 0; j < NSNAP; ++j)
@@ -160,7 +170,7 @@ static void test_runs(void)
         CHECK(bad == 0, "%s: %ld of %ld states refused", B->name, bad, total + 1);
         {   /* resume from the middle snapshot: bitwise the uninterrupted run */
             couette_dsmc *r = 0;
-            CHECK(couette_dsmc_checkpoint_load(B->img[3], ck, mc, B->bytes, 0, 0, &r) == COUETTE_DSMC_OK, "%s: load", B->name);
+            CHECK(couette_dsmc_checkpoint_load(B->img[3], ck, mc, B->memsize, 0, 0, &r) == COUETTE_DSMC_OK, "%s: load", B->name);
             if (r) couette_dsmc_advance(r, total);
             CHECK(r && memcmp(r, a, B->bytes) == 0, "%s: resumed run differs from the uninterrupted one", B->name);
         }
@@ -328,15 +338,15 @@ static void test_targets(void)
             if ((T->model != ANY && T->model != B->c.model) || (T->d != ANY && T->d != B->c.d)) continue;
             if (T->edit == e_v_cap) { if (B->c.N1 < 3) continue; }
             if (T->edit == e_samples && B->img[T->snap] && ((couette_dsmc *)B->img[T->snap])->samples[0] == 0) continue;
-            img = malloc(ck); mem = malloc(B->bytes);
+            img = malloc(ck); mem = malloc(B->memsize);
             memcpy(img, B->img[T->snap], ck);
             T->edit((couette_dsmc *)img);
             rehash(img, B->bytes);
-            st = couette_dsmc_checkpoint_check(img, ck, mem, B->bytes, msg, sizeof msg);
-            st2 = couette_dsmc_checkpoint_load(img, ck, mem, B->bytes, 0, 0, &sim);
+            st = couette_dsmc_checkpoint_check(img, ck, mem, B->memsize, msg, sizeof msg);
+            st2 = couette_dsmc_checkpoint_load(img, ck, mem, B->memsize, 0, 0, &sim);
             CHECK(st == COUETTE_DSMC_EFORMAT && strstr(msg, T->expect), "%s (%s, step %ld): status %d, reason '%s' (expected '%s')",
                   T->what, B->name, B->snap[T->snap], st, msg, T->expect);
-            CHECK(st2 == st && sim == sim0 && ((couette_dsmc *)mem)->magic != COUETTE_DSMC__MAGIC, "%s (%s): load returned %d, *sim %s",
+            CHECK(st2 == st && sim == sim0 && state_in(mem)->magic != COUETTE_DSMC__MAGIC, "%s (%s): load returned %d, *sim %s",
                   T->what, B->name, st2, sim == sim0 ? "untouched" : "set");
             ++hits;
             free(img); free(mem);
@@ -349,32 +359,32 @@ static void test_targets(void)
     {   /* the image intact, but the wrong size, checksum, memory */
         base *B = g_base + 0;
         size_t ck = B->bytes + 8;
-        unsigned char *img = malloc(ck), *mem = malloc(B->bytes);
+        unsigned char *img = malloc(ck), *mem = malloc(B->memsize);
         couette_dsmc *sim = 0;
         memcpy(img, B->img[3], ck);
-        CHECK(couette_dsmc_checkpoint_check(img, ck - 8, mem, B->bytes, msg, sizeof msg) == COUETTE_DSMC_EFORMAT &&
+        CHECK(couette_dsmc_checkpoint_check(img, ck - 8, mem, B->memsize, msg, sizeof msg) == COUETTE_DSMC_EFORMAT &&
               strstr(msg, "truncated"), "truncated: '%s'", msg);
-        CHECK(couette_dsmc_checkpoint_check(img, 100, mem, B->bytes, msg, sizeof msg) == COUETTE_DSMC_EFORMAT &&
+        CHECK(couette_dsmc_checkpoint_check(img, 100, mem, B->memsize, msg, sizeof msg) == COUETTE_DSMC_EFORMAT &&
               strstr(msg, "header"), "100 bytes: '%s'", msg);
         img[ck / 2] ^= 4;
-        CHECK(couette_dsmc_checkpoint_check(img, ck, mem, B->bytes, msg, sizeof msg) == COUETTE_DSMC_EFORMAT &&
+        CHECK(couette_dsmc_checkpoint_check(img, ck, mem, B->memsize, msg, sizeof msg) == COUETTE_DSMC_EFORMAT &&
               strstr(msg, "checksum"), "checksum: '%s'", msg);
         img[ck / 2] ^= 4;
-        CHECK(couette_dsmc_checkpoint_check(img, ck, mem, B->bytes - 1, msg, sizeof msg) == COUETTE_DSMC_ENOMEM &&
+        CHECK(couette_dsmc_checkpoint_check(img, ck, mem, couette_dsmc__gap(mem) + B->bytes - 1, msg, sizeof msg) == COUETTE_DSMC_ENOMEM &&
               strstr(msg, "memory"), "small memory: '%s'", msg);
         CHECK(couette_dsmc_checkpoint_check(img, ck, 0, 0, msg, sizeof msg) == COUETTE_DSMC_EINVAL && strstr(msg, "header valid"),
               "no memory: '%s'", msg);
-        CHECK(couette_dsmc_checkpoint_load(img, ck, mem, B->bytes, 0, 0, 0) == COUETTE_DSMC_EINVAL, "no handle");
+        CHECK(couette_dsmc_checkpoint_load(img, ck, mem, B->memsize, 0, 0, 0) == COUETTE_DSMC_EINVAL, "no handle");
         CHECK(couette_dsmc_checkpoint_check(img, ck, img, ck, msg, sizeof msg) == COUETTE_DSMC_EINVAL && strstr(msg, "overlap"),
               "in place: '%s'", msg);
-        CHECK(couette_dsmc_checkpoint_check(0, ck, mem, B->bytes, msg, sizeof msg) == COUETTE_DSMC_EFORMAT, "NULL image");
-        CHECK(couette_dsmc_checkpoint_check(img, ck, mem, B->bytes, msg, sizeof msg) == COUETTE_DSMC_OK && msg[0] == '\0' &&
-              couette_dsmc_checkpoint_load(img, ck, mem, B->bytes, 0, 0, &sim) == COUETTE_DSMC_OK && sim == (couette_dsmc *)mem,
+        CHECK(couette_dsmc_checkpoint_check(0, ck, mem, B->memsize, msg, sizeof msg) == COUETTE_DSMC_EFORMAT, "NULL image");
+        CHECK(couette_dsmc_checkpoint_check(img, ck, mem, B->memsize, msg, sizeof msg) == COUETTE_DSMC_OK && msg[0] == '\0' &&
+              couette_dsmc_checkpoint_load(img, ck, mem, B->memsize, 0, 0, &sim) == COUETTE_DSMC_OK && sim == state_in(mem),
               "intact image: '%s'", msg);
         {   /* a short message buffer is cut, not overrun */
             char small[8];
             img[0] ^= 1;
-            CHECK(couette_dsmc_checkpoint_check(img, ck, mem, B->bytes, small, sizeof small) == COUETTE_DSMC_EFORMAT &&
+            CHECK(couette_dsmc_checkpoint_check(img, ck, mem, B->memsize, small, sizeof small) == COUETTE_DSMC_EFORMAT &&
                   strlen(small) == sizeof small - 1, "short message buffer");
         }
         free(img); free(mem);
@@ -406,7 +416,7 @@ static void test_scratch_lists(void)
         size_t ck = B->bytes + 8;
         if (B->c.model != COUETTE_DSMC_BOLTZMANN) continue;
         for (j = 0; j < NSNAP - 1; ++j) {
-            unsigned char *img = malloc(ck), *ma = malloc(B->bytes), *mb = malloc(B->bytes);
+            unsigned char *img = malloc(ck), *ma = malloc(B->memsize), *mb = malloc(B->memsize);
             couette_dsmc *a = 0, *b = 0, *s = (couette_dsmc *)img;
             int sp;
             long k;
@@ -420,10 +430,10 @@ static void test_scratch_lists(void)
                 st[0] = INT32_MIN;
             }
             rehash(img, B->bytes);
-            CHECK(couette_dsmc_checkpoint_check(img, ck, ma, B->bytes, msg, sizeof msg) == COUETTE_DSMC_OK &&
-                  couette_dsmc_checkpoint_load(img, ck, ma, B->bytes, 0, 0, &a) == COUETTE_DSMC_OK,
+            CHECK(couette_dsmc_checkpoint_check(img, ck, ma, B->memsize, msg, sizeof msg) == COUETTE_DSMC_OK &&
+                  couette_dsmc_checkpoint_load(img, ck, ma, B->memsize, 0, 0, &a) == COUETTE_DSMC_OK,
                   "%s, step %ld, lists scrambled: refused (%s)", B->name, B->snap[j], msg);
-            CHECK(couette_dsmc_checkpoint_load(B->img[j], ck, mb, B->bytes, 0, 0, &b) == COUETTE_DSMC_OK, "%s: intact image", B->name);
+            CHECK(couette_dsmc_checkpoint_load(B->img[j], ck, mb, B->memsize, 0, 0, &b) == COUETTE_DSMC_OK, "%s: intact image", B->name);
             if (a && b) {
                 couette_dsmc_advance(a, couette_dsmc_total_steps(a));
                 couette_dsmc_advance(b, couette_dsmc_total_steps(b));
@@ -548,8 +558,8 @@ static int fuzz_case(long id, unsigned char *img, unsigned char *mem, int quiet)
         memcpy(img + pos, &w, 8);
     }
     if (!keep_hash) rehash(img, B->bytes);
-    st = couette_dsmc_checkpoint_check(img, ck, mem, B->bytes, msg, sizeof msg);
-    st2 = couette_dsmc_checkpoint_load(img, ck, mem, B->bytes, 0, 0, &sim);
+    st = couette_dsmc_checkpoint_check(img, ck, mem, B->memsize, msg, sizeof msg);
+    st2 = couette_dsmc_checkpoint_load(img, ck, mem, B->memsize, 0, 0, &sim);
     if (quiet) {   /* isolate mode: only the crash matters */
         if (st2 == COUETTE_DSMC_OK) {
             couette_dsmc_bulk bk;
@@ -570,13 +580,14 @@ static int fuzz_case(long id, unsigned char *img, unsigned char *mem, int quiet)
         couette_dsmc_bulk bk;
         long steps = 1 + rndn(25);
         size_t n = couette_dsmc_checkpoint_size(sim);
-        unsigned char *again = malloc(n), *m2 = malloc(n);
+        size_t nm = couette_dsmc_memory_size(couette_dsmc_get_config(sim));
+        unsigned char *again = malloc(n), *m2 = malloc(nm);
         ++g_accepted;
         g_advanced_steps += couette_dsmc_advance(sim, steps);
         couette_dsmc_measure(sim, 0.5, &bk);
         FUZZ_CHECK(particles_ok(sim), "case %ld (%s): accepted image leaves particles outside or non-finite", id, B->name);
         couette_dsmc_checkpoint_save(sim, again, n);
-        FUZZ_CHECK(couette_dsmc_checkpoint_check(again, n, m2, n, msg, sizeof msg) == COUETTE_DSMC_OK,
+        FUZZ_CHECK(couette_dsmc_checkpoint_check(again, n, m2, nm, msg, sizeof msg) == COUETTE_DSMC_OK,
               "case %ld (%s): the continuation of an accepted image is refused: %s", id, B->name, msg);
         free(again); free(m2);
     }
@@ -589,7 +600,7 @@ static void test_fuzz(long cases)
     unsigned char *img, *mem;
     int k, j;
     g_group = "fuzz";
-    for (k = 0; k < NBASE; ++k) if ((long)g_base[k].bytes > maxb) maxb = (long)g_base[k].bytes;
+    for (k = 0; k < NBASE; ++k) if ((long)g_base[k].memsize > maxb) maxb = (long)g_base[k].memsize;
     img = malloc((size_t)maxb + 8); mem = malloc((size_t)maxb);
     for (i = 0; i < cases; ++i) fuzz_case(i, img, mem, 0);
     printf("%ld corrupted images: %ld accepted (advanced %ld steps in all), %ld refused, for %d distinct reasons (numbers as #):\n",
@@ -612,7 +623,7 @@ static int isolate(long cases)
     long i, crashed = 0, hung = 0, accepted = 0, maxb = 0;
     unsigned char *img, *mem;
     int k;
-    for (k = 0; k < NBASE; ++k) if ((long)g_base[k].bytes > maxb) maxb = (long)g_base[k].bytes;
+    for (k = 0; k < NBASE; ++k) if ((long)g_base[k].memsize > maxb) maxb = (long)g_base[k].memsize;
     img = malloc((size_t)maxb + 8); mem = malloc((size_t)maxb);
     fflush(stdout);
     for (i = 0; i < cases; ++i) {

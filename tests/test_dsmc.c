@@ -28,6 +28,12 @@ static couette_dsmc *make(const couette_dsmc_config *c, void **mem)
     return s;
 }
 
+/* the state's own bytes (memory_size also holds the room to align it) */
+static size_t state_bytes(const couette_dsmc *s)
+{
+    return couette_dsmc_checkpoint_size(s) - 8;
+}
+
 static void run_all(couette_dsmc *s)
 {
     while (couette_dsmc_advance(s, 10000) > 0) {}
@@ -537,8 +543,8 @@ static void check_replay(const couette_dsmc_config *c, long stop)
     if (!r) { free(buf); free(ma); free(mb); free(mr); return; }
     run_all(r);
     run_all(b);
-    CHECK(memcmp(a, b, n) == 0, "same seed, same parameters: bitwise the same state");
-    CHECK(memcmp(a, r, n) == 0, "checkpoint-resume: bitwise the same state as the uninterrupted run");
+    CHECK(memcmp(a, b, state_bytes(a)) == 0, "same seed, same parameters: bitwise the same state");
+    CHECK(memcmp(a, r, state_bytes(a)) == 0, "checkpoint-resume: bitwise the same state as the uninterrupted run");
     couette_dsmc_measure(a, 0.5, &ba);
     couette_dsmc_measure(r, 0.5, &br);
     CHECK(ba.chi.value == br.chi.value && ba.chi.err == br.chi.err && ba.a.value == br.a.value &&
@@ -566,7 +572,7 @@ static void test_determinism_and_checkpoints(void)
         couette_dsmc *s2;
         c2.seed = 2;
         s2 = make(&c2, &m2);
-        if (s2) { couette_dsmc_advance(s2, 200); CHECK(memcmp(a, s2, n) != 0, "another seed"); free(m2); }
+        if (s2) { couette_dsmc_advance(s2, 200); CHECK(memcmp(a, s2, state_bytes(a)) != 0, "another seed"); free(m2); }
     }
     /* bad images */
     ck = couette_dsmc_checkpoint_size(a);
@@ -810,7 +816,7 @@ static void test_boltzmann_lists(void)
         size_t nb = couette_dsmc_memory_size(&c);
         couette_dsmc *t = (couette_dsmc *)malloc(nb);
         if (t) {
-            memcpy(t, a, nb);
+            memcpy(t, a, state_bytes(a));
             starve(t);
             over = couette_dsmc__flight(t, 2);
             CHECK(over == 1, "a starved flight reports no overflow");
@@ -831,7 +837,7 @@ static void test_boltzmann_lists(void)
             memset((char *)b + b->off_start[sp], 0, 2 * (size_t)(c.layers + 1) * 4);
         }
         {
-            size_t q, nb = couette_dsmc_memory_size(&c);
+            size_t q, nb = state_bytes(a);
             for (q = 0; q < nb && ((char *)a)[q] == ((char *)b)[q]; ++q) {}
             CHECK(q == nb, "a run with starved lists differs from the normal one (from byte %lu: %s)", (unsigned long)q, region(a, q));
         }
@@ -1171,6 +1177,77 @@ static void test_error_bars(void)
     free(blocks);
 }
 
+/* The state sits at the first 64-byte boundary of the caller's block, wherever the
+   block starts: the same run from every offset of a block, bitwise (the particle
+   loops' results do not depend on the alignment, their speed does), the room
+   memory_size leaves is enough at the worst offset and a byte less is refused, and a
+   checkpoint moves between blocks of different alignment. */
+static void test_alignment(void)
+{
+    static const int offs[] = {0, 1, 8, 16, 24, 40, 48, 56, 63};
+    couette_dsmc_config cf[2];
+    int m, i;
+    g_group = "alignment";
+    couette_dsmc_config_default(&cf[0]);
+    cf[0].N2 = 301; cf[0].N1 = 99; cf[0].layers = 20; cf[0].t_transient = 0.3; cf[0].t_average = 0.3; cf[0].batches = 2;
+    cf[1] = cf[0];
+    cf[1].model = COUETTE_DSMC_BOLTZMANN; cf[1].L = 3; cf[1].dt = 0.01;
+    for (m = 0; m < 2; ++m) {
+        const size_t n = couette_dsmc_memory_size(&cf[m]);
+        unsigned char *raw = malloc(n + 128), *base, *ref = 0;
+        size_t sb = 0;
+        int bad = 0, placed = 1;
+        if (!raw) { CHECK(0, "malloc"); return; }
+        base = raw + (64 - (uintptr_t)raw % 64) % 64;
+        for (i = 0; i < (int)(sizeof offs / sizeof offs[0]); ++i) {
+            unsigned char *mem = base + offs[i];
+            couette_dsmc *s = 0;
+            if (couette_dsmc_init(mem, n, &cf[m], 0, 0, &s) != COUETTE_DSMC_OK || !s) { ++bad; continue; }
+            placed &= (uintptr_t)s % 64 == 0 && (unsigned char *)s >= mem && (unsigned char *)s < mem + 64;
+            run_all(s);
+            if (!ref) {                          /* offset 0: the reference state */
+                sb = state_bytes(s);
+                ref = sb <= n ? malloc(sb) : 0;
+                if (ref) memcpy(ref, s, sb);
+            } else if (!ref || state_bytes(s) != sb || memcmp(ref, s, sb) != 0) ++bad;
+        }
+        CHECK(bad == 0, "%s: %d of %d offsets of the block fail or differ", m ? "Boltzmann" : "kinetic", bad,
+              (int)(sizeof offs / sizeof offs[0]));
+        CHECK(placed, "%s: the state not at the block's first 64-byte boundary", m ? "Boltzmann" : "kinetic");
+        {
+            couette_dsmc *s;
+            CHECK(couette_dsmc_init(base + 1, n - 1, &cf[m], 0, 0, &s) == COUETTE_DSMC_ENOMEM &&
+                  couette_dsmc_init(base, n - 63, &cf[m], 0, 0, &s) == COUETTE_DSMC_OK,
+                  "%s: the room for the alignment is not exactly 63 bytes at worst", m ? "Boltzmann" : "kinetic");
+        }
+        {   /* a checkpoint saved from offset 8 resumes at offset 40: the uninterrupted run */
+            couette_dsmc *a = 0, *r = 0;
+            unsigned char *raw2 = malloc(n + 128), *buf = 0;
+            size_t ck = 0;
+            if (raw2 && couette_dsmc_init(base + 8, n, &cf[m], 0, 0, &a) == COUETTE_DSMC_OK) {
+                unsigned char *b2 = raw2 + (64 - (uintptr_t)raw2 % 64) % 64 + 40;
+                char msg[200];
+                couette_dsmc_advance(a, 37);
+                ck = couette_dsmc_checkpoint_size(a);
+                buf = malloc(ck);
+                if (buf && couette_dsmc_checkpoint_save(a, buf, ck) == COUETTE_DSMC_OK) {
+                    CHECK(couette_dsmc_checkpoint_check(buf, ck, b2, n - 64, msg, sizeof msg) == COUETTE_DSMC_ENOMEM &&
+                          strstr(msg, "boundary"), "%s: too little memory at offset 40: %s", m ? "Boltzmann" : "kinetic", msg);
+                    CHECK(couette_dsmc_checkpoint_load(buf, ck, b2, n, 0, 0, &r) == COUETTE_DSMC_OK && r &&
+                          (uintptr_t)r % 64 == 0, "%s: load at offset 40", m ? "Boltzmann" : "kinetic");
+                    if (r) {
+                        run_all(r);
+                        CHECK(ref && memcmp(ref, r, sb) == 0, "%s: resumed at another alignment, not the uninterrupted run",
+                              m ? "Boltzmann" : "kinetic");
+                    }
+                }
+            } else CHECK(0, "init at offset 8");
+            free(buf); free(raw2);
+        }
+        free(ref); free(raw);
+    }
+}
+
 int main(int argc, char **argv)
 {
     g_quick = argc > 1 && !strcmp(argv[1], "quick");
@@ -1185,6 +1262,7 @@ int main(int argc, char **argv)
     test_gas_only_measurement();
     test_haff();
     test_determinism_and_checkpoints();
+    test_alignment();
     test_user_rng();
     test_replicas();
     test_error_bars();
