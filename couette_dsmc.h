@@ -11,7 +11,9 @@
          #include "couette_dsmc.h"
      (COUETTE_DSMC_STATIC for private copies). C99 + libm; also C++11 and later, with
      the same results. No globals, no printing, no allocation: the caller owns the
-     memory. On x86-64 (SSE2) the particle loop takes two particles at a time;
+     memory, of any alignment (the state goes to its first 64-byte boundary: *sim,
+     not always mem). On x86-64 the particle loop takes two particles at a time
+     (SSE2), four or eight where the build targets AVX2 or AVX-512F;
      COUETTE_DSMC_NO_SIMD selects the scalar loop, which gives bitwise the same
      results.
 
@@ -99,10 +101,11 @@
 #include <stdint.h>
 
 #define COUETTE_DSMC_VERSION_STRING "0.1.0"
-#define COUETTE_DSMC_FORMAT_VERSION 5   /* checkpoint layout (2: relaxation debt, fixed-point clock;
+#define COUETTE_DSMC_FORMAT_VERSION 6   /* checkpoint layout (2: relaxation debt, fixed-point clock;
                                            3: sampled second and third moments per step, centred;
                                            4: per-step v_x^2, v_y^2, v_x v_y, impurity draw tensor;
-                                           5: Boltzmann cell lists with room, starts and ends) */
+                                           5: Boltzmann cell lists with room, starts and ends;
+                                           6: less room, and spills, in the Boltzmann lists) */
 
 #ifndef COUETTE_DSMC_DEF
 #ifdef COUETTE_DSMC_STATIC
@@ -396,6 +399,7 @@ COUETTE_DSMC_DEF void couette_xoshiro256_fill(void *g, uint64_t *buf, size_t n);
 #define COUETTE_DSMC__DEBT 8                 /* a layer's relaxation noise, momentum [3] and energy,
                                                 and its map's correction, f s (0: none), delta [3] */
 #define COUETTE_DSMC__ALIGN 64
+#define COUETTE_DSMC__STARTS 4               /* Boltzmann: per cell, list start, end, spill start, cursor */
 #define COUETTE_DSMC__FINITE(x) ((x) - (x) == 0.0)
 /* The relaxation clock is kept in fixed point, units of 2^-57: integer sums are exact
    and associative, so a vector of particles can take its prefix sum of hazards in any
@@ -441,8 +445,8 @@ struct couette_dsmc {
     size_t off_step;               /* one sampling step's raw sums, [layers + 1][NSAMP]: zero between steps */
     size_t off_rng;                /* uint64_t[NRNG] */
     /* Boltzmann mode only (0 otherwise) */
-    size_t off_idx[3];             /* int32 cell lists, [N + slack] (couette_dsmc__flight) */
-    size_t off_start[3];           /* int32 cell list starts [layers + 1], then ends [layers + 1] */
+    size_t off_idx[3];             /* int32 cell lists [N + slack], then spills (couette_dsmc__flight) */
+    size_t off_start[3];           /* int32 [4][layers + 1]: cell list starts, ends, spill starts, cursors */
     size_t off_gmax;               /* double running max of g per cell: [2][layers + 1] */
     uint64_t ncoll[3];             /* collisions ([2] gas-gas, [1] impurity-gas) or relaxations */
     uint64_t ncand[3];             /* candidate pairs */
@@ -587,16 +591,32 @@ COUETTE_DSMC_DEF void couette_dsmc_config_default(couette_dsmc_config *c)
 }
 
 /* Boltzmann mode: the room the cell lists have beyond the n particles of a species,
-   2 sqrt(n M) entries (M layers), 2 sqrt(n/M) a cell (see couette_dsmc__flight). A
-   cell's count changes in a step by ~sqrt(2 f n/M), f the fraction of its particles
-   that leave it: on the SPARTA problem (f ~ 0.17) the room is 3.4 of those standard
-   deviations and ~5 % of the steps overflow (the counting sort then makes the lists);
-   where the flight reshuffles the cells (f ~ 1: the bench's Fig. 11 system at dt =
-   0.045, where particles cross two cells a step) nearly every step does, at dt =
-   0.003 on that system 5 of 200 did. */
+   0.3 sqrt(n M) + M entries (M layers), 0.3 sqrt(n/M) + 1 a cell over the previous
+   step's count, and the spill buffer for the particles that find their cell's room
+   full, 0.15 sqrt(n M) + 64 entries (see couette_dsmc__flight). A cell's count changes
+   in a step by ~sqrt(2 f n/M), f the fraction of its particles that leave it: measured
+   0.44-0.58 sqrt(n/M) (rms) on the bench's Fig. 11 system at dt = 0.003 and on the
+   SPARTA problem, at 4e5 and 4e6 particles; the spills a step were then 0.06-0.11
+   sqrt(n M), within the buffer. Where the flight reshuffles the cells (the Fig. 11
+   system at dt = 0.045: 1.3 sqrt(n/M), particles crossing two cells a step) the spills
+   exceed it (0.35 sqrt(n M)) and the counting sort makes the lists. The two cost 1.8
+   sqrt(n M) bytes a species; the lists' room alone (2 sqrt(n/M) a cell, with the
+   counting sort on any overflow) had cost 8 sqrt(n M), more than the kinetic mode's
+   arrays the Boltzmann block does not hold. */
 static long couette_dsmc__slack(long n, int M)
 {
-    return n > 0 ? 2 * (long)COUETTE_DSMC_SQRT((double)n * (double)M) + M : 0;
+    return n > 0 ? (long)(0.3 * COUETTE_DSMC_SQRT((double)n * (double)M)) + M : 0;
+}
+
+static long couette_dsmc__spill_cap(long n, int M)
+{
+    return n > 0 ? (long)(0.15 * COUETTE_DSMC_SQRT((double)n * (double)M)) + 64 : 0;
+}
+
+/* the int32 words of a species' list array: the lists and their room, the spills */
+static long couette_dsmc__list_words(long n, int M)
+{
+    return n + couette_dsmc__slack(n, M) + couette_dsmc__spill_cap(n, M);
 }
 
 static int couette_dsmc__fail(char *msg, size_t len, const char *text)
@@ -692,9 +712,9 @@ static size_t couette_dsmc__layout(const couette_dsmc_config *c, couette_dsmc *s
         for (sp = 1; sp <= 2; ++sp) {
             size_t n = (size_t)(sp == 1 ? c->N1 : c->N2);
             if (s) s->off_idx[sp] = off;
-            off += couette_dsmc__round((n + couette_dsmc__slack((long)n, c->layers)) * sizeof(int32_t));
+            off += couette_dsmc__round((size_t)couette_dsmc__list_words((long)n, c->layers) * sizeof(int32_t));
             if (s) s->off_start[sp] = off;
-            off += couette_dsmc__round(2 * M * sizeof(int32_t));
+            off += couette_dsmc__round(COUETTE_DSMC__STARTS * M * sizeof(int32_t));
         }
         if (s) s->off_gmax = off;
         off += couette_dsmc__round(2 * M * sizeof(double));
@@ -1516,25 +1536,70 @@ static COUETTE_DSMC__HOT_INLINE void couette_dsmc__pass_body(couette_dsmc *s, in
    counting sort then read y again (24 %). The lists have room: cell I's starts at
    start[I] = sum over J < I of (count_J + m), count_J of the step before, m =
    slack/M (couette_dsmc__slack), and the loop appends to it (its end, end[I], is the
-   cursor); a cell that gains more than m particles in the step overflows: the loop
-   goes on counting, and the lists are then made by the counting sort
-   (couette_dsmc__cells, packed). Either way a list holds its cell's particles in
-   increasing order, the same lists. The trajectories are the full pass's bitwise (its
+   cursor); the particles of a cell that gains more than m in the step go to a spill
+   buffer, grouped by cell after the loop: the cell's list is then its entries in the
+   room and its spills, in that order. Should the spills outrun their buffer, the
+   lists are made by the counting sort (couette_dsmc__cells, packed). Either way a
+   list holds its cell's particles in increasing order, the same lists (a collision's
+   candidates are the same particles: trajectories bitwise those of the lists without
+   spills, checked against the header before them). The trajectories are the full pass's bitwise (its
    drag is f = 1, g = 0 here: f v + g = v exactly, but for the sign of a zero), the
    walls are met in the same particle order, so the random numbers are the same. The
    per-step moments are then the counts alone (couette_dsmc_instant counts the
    particles itself in this mode); sampling steps take the full pass and the sort.
    --------------------------------------------------------------------------------- */
-/* The cell lists' starts from the per-step counts with room m after each list, and
-   their ends set to the starts (the filing cursors) */
+/* The cell lists' starts from the per-step counts with room m after each list, their
+   ends set to the starts (the filing cursors), no spills */
 static void couette_dsmc__list_starts(couette_dsmc *s, int sp, int32_t m)
 {
     const int M = s->cfg.layers;
     const double *acc = COUETTE_DSMC__CPTR(s, s->off_acc[sp], double);
-    int32_t *start = COUETTE_DSMC__PTR(s, s->off_start[sp], int32_t), *end = start + (M + 1);
+    int32_t *start = COUETTE_DSMC__PTR(s, s->off_start[sp], int32_t), *end = start + (M + 1), *sps = end + (M + 1);
     int I;
     start[0] = 0;
     for (I = 0; I < M; ++I) { end[I] = start[I]; start[I + 1] = start[I] + (int32_t)acc[COUETTE_DSMC__ACC * I] + m; }
+    COUETTE_DSMC_MEMSET(sps, 0, (size_t)(M + 1) * sizeof(int32_t));
+}
+
+/* the cell of a particle at y (as the flight's lanes compute it) */
+static COUETTE_DSMC__HOT_INLINE int32_t couette_dsmc__cell_of(double y, double h, double inv_dy, int M)
+{
+    const int32_t J = (int32_t)((y + h) * inv_dy);
+    return J < M ? J : M - 1;
+}
+
+/* The spills of a flight (particle indices, in increasing order) grouped by cell, in
+   place: cell I's are buf[sps[I] .. sps[I + 1]) on entry counted in sps[I]; an American
+   flag sort by the cells (cycle leader, cursors in cur), then each cell's few put back
+   in increasing order (insertion), so that cell I's whole list, its entries in the
+   room then its spills, is its particles in increasing order, as the counting sort's. */
+static void couette_dsmc__group_spills(couette_dsmc *s, int sp, int32_t *buf)
+{
+    const int M = s->cfg.layers;
+    const double *Y = COUETTE_DSMC__CPTR(s, s->off_p[sp][0], double), h = 0.5 * s->cfg.L, inv_dy = 1.0 / s->dy;
+    int32_t *sps = COUETTE_DSMC__PTR(s, s->off_start[sp], int32_t) + 2 * (M + 1), *cur = sps + (M + 1);
+    int32_t t = 0;
+    int I;
+    for (I = 0; I <= M; ++I) { const int32_t c = I < M ? sps[I] : 0; sps[I] = cur[I] = t; t += c; }
+    for (I = 0; I < M; ++I) {
+        int32_t i;
+        for (i = cur[I]; i < sps[I + 1]; ++i) {      /* buckets before I are done: v's cell is >= I */
+            int32_t v = buf[i], c = couette_dsmc__cell_of(Y[v], h, inv_dy, M);
+            while (c != I) {
+                const int32_t w = buf[cur[c]];
+                buf[cur[c]++] = v;
+                v = w;
+                c = couette_dsmc__cell_of(Y[v], h, inv_dy, M);
+            }
+            buf[i] = v;
+        }
+        for (i = sps[I] + 1; i < sps[I + 1]; ++i) {  /* increasing order */
+            const int32_t v = buf[i];
+            int32_t j = i;
+            for (; j > sps[I] && buf[j - 1] > v; --j) buf[j] = buf[j - 1];
+            buf[j] = v;
+        }
+    }
 }
 
 typedef struct { double *Y, *VX, *VY, *VZ, h, inv_dy, dt; int M; } couette_dsmc__fly_ctx;
@@ -1560,21 +1625,25 @@ static COUETTE_DSMC__HOT_INLINE int32_t couette_dsmc__fly_one(couette_dsmc *s, i
 /* The particles go in blocks: first the flights of a block, with their cells into J[]
    (SSE2 pairs where neither meets a wall, the scalar path's operations lane by lane),
    then the filing, which is the loop's cost (the cursor's load and store a particle,
-   measured ~1 ns; the flights in pairs ~0.3). Returns 1 if a cell overflowed its room
-   (its list then ran into the next ones, a write past the last entry going to the
-   last entry: the lists are to be made anew), else 0. */
+   measured ~1 ns; the flights in pairs ~0.3). A particle whose cell's room is full
+   goes to the spill buffer (after the lists, couette_dsmc__spill_cap entries), the
+   spills are then grouped by cell (couette_dsmc__group_spills): cell I's list is its
+   entries in the room, start[I] .. end[I], then its spills, spill start[I] ..
+   [I + 1] in the buffer. Returns 1 if the spills outran the buffer (the lists are to
+   be made anew, by the counting sort), else 0. */
 static int couette_dsmc__flight(couette_dsmc *s, int sp)
 {
     const long n = sp == 1 ? s->cfg.N1 : s->cfg.N2, room = couette_dsmc__slack(n, s->cfg.layers);
+    const long cap = couette_dsmc__spill_cap(n, s->cfg.layers);
     const int M = s->cfg.layers;
-    const int32_t m = (int32_t)(room / M), last = (int32_t)(n + room - 1);
+    const int32_t m = (int32_t)(room / M);
     double *acc = COUETTE_DSMC__PTR(s, s->off_acc[sp], double);
-    int32_t *idx = COUETTE_DSMC__PTR(s, s->off_idx[sp], int32_t);
-    int32_t *start = COUETTE_DSMC__PTR(s, s->off_start[sp], int32_t), *end = start + (M + 1);
+    int32_t *idx = COUETTE_DSMC__PTR(s, s->off_idx[sp], int32_t), *spill = idx + (n + room);
+    int32_t *start = COUETTE_DSMC__PTR(s, s->off_start[sp], int32_t), *end = start + (M + 1), *sps = end + (M + 1);
     int32_t J[COUETTE_DSMC__BLOCK];
     couette_dsmc__fly_ctx F;
-    long b;
-    int I, over = 0;
+    long b, ns = 0;
+    int I;
     F.Y = COUETTE_DSMC__PTR(s, s->off_p[sp][0], double); F.VX = COUETTE_DSMC__PTR(s, s->off_p[sp][1], double);
     F.VY = COUETTE_DSMC__PTR(s, s->off_p[sp][2], double); F.VZ = COUETTE_DSMC__PTR(s, s->off_p[sp][3], double);
     F.h = 0.5 * s->cfg.L; F.inv_dy = 1.0 / s->dy; F.dt = s->cfg.dt; F.M = M;
@@ -1605,16 +1674,22 @@ static int couette_dsmc__flight(couette_dsmc *s, int sp)
 #endif
         for (; i < e; ++i) J[i] = couette_dsmc__fly_one(s, sp, &F, b + i);
         for (i = 0; i < e; ++i) {
-            const int32_t q = end[J[i]]++;
-            idx[q < last ? q : last] = (int32_t)(b + i);
+            const int32_t j = J[i], q = end[j];
+            if (q < start[j + 1]) {              /* start[M] <= n + room: the lists' end */
+                idx[q] = (int32_t)(b + i);
+                end[j] = q + 1;
+            } else {                             /* full: to the spills (counted in sps) */
+                if (ns < cap) spill[ns] = (int32_t)(b + i);
+                ++ns;
+                ++sps[j];
+            }
         }
     }
     COUETTE_DSMC_MEMSET(acc, 0, (size_t)(M + 1) * COUETTE_DSMC__ACC * sizeof(double));
-    for (I = 0; I < M; ++I) {
-        acc[COUETTE_DSMC__ACC * I] = (double)(end[I] - start[I]);
-        over |= end[I] > start[I + 1];
-    }
-    return over;
+    for (I = 0; I < M; ++I) acc[COUETTE_DSMC__ACC * I] = (double)(end[I] - start[I] + sps[I]);
+    if (ns > cap) return 1;
+    if (ns > 0) couette_dsmc__group_spills(s, sp, spill);   /* (else sps is still all zero) */
+    return 0;
 }
 
 /* two instances of the loop, with and without sampling (a constant flag after inlining) */
@@ -1684,12 +1759,8 @@ static void couette_dsmc__cells(couette_dsmc *s, int sp)
     int32_t *idx = COUETTE_DSMC__PTR(s, s->off_idx[sp], int32_t);
     int32_t *end = COUETTE_DSMC__PTR(s, s->off_start[sp], int32_t) + (M + 1);
     double h = 0.5 * c->L, inv_dy = 1.0 / s->dy;
-    couette_dsmc__list_starts(s, sp, 0);     /* from the pass's counts */
-    for (k = 0; k < n; ++k) {
-        int J = (int)((Y[k] + h) * inv_dy);
-        if (J >= M) J = M - 1;
-        idx[end[J]++] = (int32_t)k;
-    }
+    couette_dsmc__list_starts(s, sp, 0);     /* from the pass's counts; no spills */
+    for (k = 0; k < n; ++k) idx[end[couette_dsmc__cell_of(Y[k], h, inv_dy, M)]++] = (int32_t)k;
 }
 
 /* (sigma . g) sigma for a hard-sphere collision with relative velocity g (gn = |g|
@@ -1762,11 +1833,34 @@ static COUETTE_DSMC__HOT_INLINE void couette_dsmc__prefetch3(const double *x, co
     COUETTE_DSMC__PREFETCHW(x + k); COUETTE_DSMC__PREFETCHW(y + k); COUETTE_DSMC__PREFETCHW(z + k);
 }
 
-/* a gas-gas candidate pair of cell list L (n >= 2 entries): two distinct entries */
-static COUETTE_DSMC__HOT_INLINE void couette_dsmc__pair22(couette_dsmc *s, const int32_t *L, uint32_t n, int32_t *a, int32_t *b)
+/* A cell's list: f entries in the room at L, then the spills at X (n in all) */
+typedef struct { const int32_t *L, *X; uint32_t f, n; } couette_dsmc__list;
+
+static COUETTE_DSMC__HOT_INLINE couette_dsmc__list couette_dsmc__list_of(const couette_dsmc *s, int sp, int I)
 {
-    const uint32_t r1 = couette_dsmc__index(s, n), r2 = couette_dsmc__index(s, n - 1);
-    *a = L[r1]; *b = L[r2 + (r2 >= r1)];
+    const long np = sp == 1 ? s->cfg.N1 : s->cfg.N2;
+    const int M = s->cfg.layers;
+    const int32_t *idx = COUETTE_DSMC__CPTR(s, s->off_idx[sp], int32_t), *st = COUETTE_DSMC__CPTR(s, s->off_start[sp], int32_t);
+    const int32_t *sps = st + 2 * (M + 1);
+    couette_dsmc__list l;
+    l.L = idx + st[I];
+    l.X = idx + (np + couette_dsmc__slack(np, M)) + sps[I];
+    l.f = (uint32_t)(st[(M + 1) + I] - st[I]);
+    l.n = l.f + (uint32_t)(sps[I + 1] - sps[I]);
+    return l;
+}
+
+/* entry r of a list */
+static COUETTE_DSMC__HOT_INLINE int32_t couette_dsmc__at(const couette_dsmc__list *l, uint32_t r)
+{
+    return r < l->f ? l->L[r] : l->X[r - l->f];
+}
+
+/* a gas-gas candidate pair of a cell's list (n >= 2 entries): two distinct entries */
+static COUETTE_DSMC__HOT_INLINE void couette_dsmc__pair22(couette_dsmc *s, const couette_dsmc__list *l, int32_t *a, int32_t *b)
+{
+    const uint32_t r1 = couette_dsmc__index(s, l->n), r2 = couette_dsmc__index(s, l->n - 1);
+    *a = couette_dsmc__at(l, r1); *b = couette_dsmc__at(l, r2 + (r2 >= r1));
 }
 
 static void couette_dsmc__collide(couette_dsmc *s)
@@ -1782,20 +1876,16 @@ static void couette_dsmc__collide(couette_dsmc *s)
     double *Z2 = COUETTE_DSMC__PTR(s, s->off_p[2][3], double);
     double *X1 = COUETTE_DSMC__PTR(s, s->off_p[1][1], double), *Y1 = COUETTE_DSMC__PTR(s, s->off_p[1][2], double);
     double *Z1 = COUETTE_DSMC__PTR(s, s->off_p[1][3], double);
-    const int32_t *i2 = COUETTE_DSMC__CPTR(s, s->off_idx[2], int32_t), *st2 = COUETTE_DSMC__CPTR(s, s->off_start[2], int32_t);
-    const int32_t *i1 = c->N1 ? COUETTE_DSMC__CPTR(s, s->off_idx[1], int32_t) : 0;
-    const int32_t *st1 = c->N1 ? COUETTE_DSMC__CPTR(s, s->off_start[1], int32_t) : 0;
-    const int32_t *en2 = st2 + (M + 1), *en1 = c->N1 ? st1 + (M + 1) : 0;
     int32_t A[COUETTE_DSMC__LOOK], B[COUETTE_DSMC__LOOK];
-    for (I = 0; I < M; ++I) {                       /* cell I's lists: [start, end) */
-        long n2 = en2[I] - st2[I], n1 = c->N1 ? en1[I] - st1[I] : 0, nc, q;
+    for (I = 0; I < M; ++I) {                       /* cell I's lists */
+        const couette_dsmc__list l2 = couette_dsmc__list_of(s, 2, I), l1 = c->N1 ? couette_dsmc__list_of(s, 1, I) : l2;
+        long n2 = l2.n, n1 = c->N1 ? l1.n : 0, nc, q;
         if (n2 >= 2) {                                            /* gas-gas */
-            const int32_t *L = i2 + st2[I];
             double gmax = gm[I];
             nc = couette_dsmc__candidates(s, 0.5 * (double)n2 * (double)(n2 - 1) * K22 * gmax);
             s->ncand[2] += (uint64_t)nc;
             for (q = 0; q < nc && q < COUETTE_DSMC__LOOK; ++q) {
-                couette_dsmc__pair22(s, L, (uint32_t)n2, A + q, B + q);
+                couette_dsmc__pair22(s, &l2, A + q, B + q);
                 couette_dsmc__prefetch3(X2, Y2, Z2, A[q]); couette_dsmc__prefetch3(X2, Y2, Z2, B[q]);
             }
             for (q = 0; q < nc; ++q) {
@@ -1803,7 +1893,7 @@ static void couette_dsmc__collide(couette_dsmc *s)
                 const int32_t a = A[t], b = B[t];
                 double kv[3];
                 if (q + COUETTE_DSMC__LOOK < nc) {
-                    couette_dsmc__pair22(s, L, (uint32_t)n2, A + t, B + t);
+                    couette_dsmc__pair22(s, &l2, A + t, B + t);
                     couette_dsmc__prefetch3(X2, Y2, Z2, A[t]); couette_dsmc__prefetch3(X2, Y2, Z2, B[t]);
                 }
                 if (!couette_dsmc__accept(s, X2[a] - X2[b], Y2[a] - Y2[b], Z2[a] - Z2[b], &gmax, kv)) continue;
@@ -1814,12 +1904,11 @@ static void couette_dsmc__collide(couette_dsmc *s)
             gm[I] = gmax;
         }
         if (n1 >= 1 && n2 >= 1) {                                 /* impurity-gas */
-            const int32_t *L1 = i1 + st1[I], *L2 = i2 + st2[I];
             double gmax = gm[(M + 1) + I];
             nc = couette_dsmc__candidates(s, (double)n1 * (double)n2 * K12 * gmax);
             s->ncand[1] += (uint64_t)nc;
             for (q = 0; q < nc && q < COUETTE_DSMC__LOOK; ++q) {
-                A[q] = L1[couette_dsmc__index(s, (uint32_t)n1)]; B[q] = L2[couette_dsmc__index(s, (uint32_t)n2)];
+                A[q] = couette_dsmc__at(&l1, couette_dsmc__index(s, l1.n)); B[q] = couette_dsmc__at(&l2, couette_dsmc__index(s, l2.n));
                 couette_dsmc__prefetch3(X1, Y1, Z1, A[q]); couette_dsmc__prefetch3(X2, Y2, Z2, B[q]);
             }
             for (q = 0; q < nc; ++q) {
@@ -1827,7 +1916,7 @@ static void couette_dsmc__collide(couette_dsmc *s)
                 const int32_t a = A[t], b = B[t];
                 double kv[3];
                 if (q + COUETTE_DSMC__LOOK < nc) {
-                    A[t] = L1[couette_dsmc__index(s, (uint32_t)n1)]; B[t] = L2[couette_dsmc__index(s, (uint32_t)n2)];
+                    A[t] = couette_dsmc__at(&l1, couette_dsmc__index(s, l1.n)); B[t] = couette_dsmc__at(&l2, couette_dsmc__index(s, l2.n));
                     couette_dsmc__prefetch3(X1, Y1, Z1, A[t]); couette_dsmc__prefetch3(X2, Y2, Z2, B[t]);
                 }
                 if (!couette_dsmc__accept(s, X1[a] - X2[b], Y1[a] - Y2[b], Z1[a] - Z2[b], &gmax, kv)) continue;
@@ -2775,9 +2864,9 @@ static int couette_dsmc__spans(const couette_dsmc *s, couette_dsmc__span *r)
     if (c->model == COUETTE_DSMC_BOLTZMANN) {
         for (sp = 1; sp <= 2; ++sp) {
             const long np = sp == 1 ? c->N1 : c->N2;
-            r[n].off = s->off_idx[sp]; r[n].used = (size_t)(np + couette_dsmc__slack(np, c->layers)) * sizeof(int32_t);
+            r[n].off = s->off_idx[sp]; r[n].used = (size_t)couette_dsmc__list_words(np, c->layers) * sizeof(int32_t);
             r[n++].name = "cell lists";
-            r[n].off = s->off_start[sp]; r[n].used = 2 * M * sizeof(int32_t); r[n++].name = "cell starts and ends";
+            r[n].off = s->off_start[sp]; r[n].used = COUETTE_DSMC__STARTS * M * sizeof(int32_t); r[n++].name = "cell starts and ends";
         }
         r[n].off = s->off_gmax; r[n].used = 2 * M * sizeof(double); r[n++].name = "g_max";
     }

@@ -401,8 +401,8 @@ static void zero_lists(couette_dsmc *s)
     int sp;
     for (sp = 1; sp <= 2; ++sp) {
         const long n = sp == 1 ? s->cfg.N1 : s->cfg.N2;
-        memset((char *)s + s->off_idx[sp], 0, (size_t)(n + couette_dsmc__slack(n, s->cfg.layers)) * sizeof(int32_t));
-        memset((char *)s + s->off_start[sp], 0, 2 * (size_t)(s->cfg.layers + 1) * sizeof(int32_t));
+        memset((char *)s + s->off_idx[sp], 0, (size_t)couette_dsmc__list_words(n, s->cfg.layers) * sizeof(int32_t));
+        memset((char *)s + s->off_start[sp], 0, COUETTE_DSMC__STARTS * (size_t)(s->cfg.layers + 1) * sizeof(int32_t));
     }
 }
 
@@ -422,11 +422,11 @@ static void test_scratch_lists(void)
             long k;
             memcpy(img, B->img[j], ck);
             for (sp = 1; sp <= 2; ++sp) {
-                const long n = sp == 1 ? s->cfg.N1 : s->cfg.N2, room = n + couette_dsmc__slack(n, s->cfg.layers);
+                const long n = sp == 1 ? s->cfg.N1 : s->cfg.N2, room = couette_dsmc__list_words(n, s->cfg.layers);
                 int32_t *x = COUETTE_DSMC__PTR(s, s->off_idx[sp], int32_t), *st = COUETTE_DSMC__PTR(s, s->off_start[sp], int32_t);
                 for (k = 0; k < room; ++k) x[k] = (int32_t)(uint32_t)rnd();
                 x[0] = -1; if (room > 1) x[1] = INT32_MAX;
-                for (k = 0; k < 2 * (s->cfg.layers + 1); ++k) st[k] = (int32_t)(uint32_t)rnd();
+                for (k = 0; k < COUETTE_DSMC__STARTS * (s->cfg.layers + 1); ++k) st[k] = (int32_t)(uint32_t)rnd();
                 st[0] = INT32_MIN;
             }
             rehash(img, B->bytes);

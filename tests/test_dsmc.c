@@ -748,33 +748,42 @@ static void test_boltzmann_rule(void)
 }
 
 /* The cell lists: the flight files each particle into its cell's list (with room
-   from the previous step's counts), the counting sort packs them; both must give each
-   cell its particles in increasing order. Checked against the particles' own cells
-   after flights from a sheared state, and with the rooms starved (the counts the
-   flight reads set to 0, so that nearly every list overflows into the next and the
-   sort takes over): a run starved so at every step is bitwise the normal one. */
+   from the previous step's counts; a particle that finds the room full goes to the
+   spills, grouped by cell after the flight), the counting sort packs them; both must
+   give each cell its particles in increasing order. Checked against the particles'
+   own cells after flights from a sheared state; with the rooms pinched (the counts
+   the flight sizes them by lowered, so that many cells spill, within the buffer);
+   and starved (the counts set to 0, so that the spills outrun the buffer and the sort
+   takes over): runs pinched or starved so at every step are bitwise the normal one. */
 static int lists_ok(const couette_dsmc *s, int sp)
 {
     const long n = sp == 1 ? s->cfg.N1 : s->cfg.N2;
     const int M = s->cfg.layers;
     const double *Y = COUETTE_DSMC__CPTR(s, s->off_p[sp][0], double);
-    const int32_t *idx = COUETTE_DSMC__CPTR(s, s->off_idx[sp], int32_t), *st = COUETTE_DSMC__CPTR(s, s->off_start[sp], int32_t);
-    const int32_t *en = st + (M + 1);
+    const int32_t *st = COUETTE_DSMC__CPTR(s, s->off_start[sp], int32_t), *en = st + (M + 1), *sps = en + (M + 1);
     long total = 0;
     int I;
+    if (sps[0] != 0) return 0;
     for (I = 0; I < M; ++I) {
-        int32_t q;
-        if (st[I] < 0 || en[I] < st[I] || (I > 0 && st[I] < en[I - 1])) return 0;
-        for (q = st[I]; q < en[I]; ++q) {
-            const int32_t k = idx[q];
+        const couette_dsmc__list l = couette_dsmc__list_of(s, sp, I);
+        uint32_t r;
+        if (st[I] < 0 || en[I] < st[I] || (I > 0 && st[I] < en[I - 1]) || sps[I + 1] < sps[I]) return 0;
+        for (r = 0; r < l.n; ++r) {
+            const int32_t k = couette_dsmc__at(&l, r);
             int J;
-            if (k < 0 || k >= n || (q > st[I] && k <= idx[q - 1])) return 0;
+            if (k < 0 || k >= n || (r > 0 && k <= couette_dsmc__at(&l, r - 1))) return 0;
             J = (int)((Y[k] + 0.5 * s->cfg.L) * (1.0 / s->dy));
             if ((J < M ? J : M - 1) != I) return 0;
         }
-        total += en[I] - st[I];
+        total += l.n;
     }
     return total == n;
+}
+
+/* the spills of species sp's last flight */
+static long spills(const couette_dsmc *s, int sp)
+{
+    return COUETTE_DSMC__CPTR(s, s->off_start[sp], int32_t)[3 * (s->cfg.layers + 1) - 1];
 }
 
 static const char *region(const couette_dsmc *s, size_t q)
@@ -785,69 +794,90 @@ static const char *region(const couette_dsmc *s, size_t q)
     return "?";
 }
 
-static void starve(couette_dsmc *s)
+/* lowers the counts the next flight sizes the lists' room by, by a quarter of the
+   spill buffer over the cells (d < 0: to 0, no room but the slack) */
+static void pinch(couette_dsmc *s, double d)
 {
     int sp, I;
-    for (sp = 1; sp <= 2; ++sp)
-        for (I = 0; I <= s->cfg.layers; ++I) COUETTE_DSMC__PTR(s, s->off_acc[sp], double)[COUETTE_DSMC__ACC * I] = 0;
+    for (sp = 1; sp <= 2; ++sp) {
+        const long n = sp == 1 ? s->cfg.N1 : s->cfg.N2;
+        const double q = d < 0 ? 1e300 : d * (double)couette_dsmc__spill_cap(n, s->cfg.layers) / (4.0 * s->cfg.layers);
+        for (I = 0; I <= s->cfg.layers; ++I) {
+            double *a = COUETTE_DSMC__PTR(s, s->off_acc[sp], double) + COUETTE_DSMC__ACC * I;
+            *a = *a > q ? *a - q : 0;
+        }
+    }
+}
+
+static void starve(couette_dsmc *s) { pinch(s, -1); }
+
+/* the lists' memory (room, spills, starts) zeroed, for comparing two states */
+static void zero_lists(couette_dsmc *s)
+{
+    int sp;
+    for (sp = 1; sp <= 2; ++sp) {
+        const long n = sp == 1 ? s->cfg.N1 : s->cfg.N2;
+        memset((char *)s + s->off_idx[sp], 0, (size_t)couette_dsmc__list_words(n, s->cfg.layers) * 4);
+        memset((char *)s + s->off_start[sp], 0, COUETTE_DSMC__STARTS * (size_t)(s->cfg.layers + 1) * 4);
+    }
 }
 
 static void test_boltzmann_lists(void)
 {
     couette_dsmc_config c;
-    couette_dsmc *a, *b;
-    void *ma, *mb;
-    int step, bad = 0, over = 0, sp;
+    couette_dsmc *a, *b, *p;
+    void *ma, *mb, *mp;
+    int step, bad = 0, sp;
+    long spilled = 0;
     g_group = "boltzmann";
     couette_dsmc_config_default(&c);
     c.model = COUETTE_DSMC_BOLTZMANN; c.N2 = 20000; c.N1 = 3000; c.layers = 40; c.L = 4; c.U = 3; c.dt = 0.01;
     c.t_transient = 1.0; c.t_average = 1.0; c.batches = 2; c.sample_every = 7; c.start_sheared = 1;
-    a = make(&c, &ma); b = make(&c, &mb);
-    if (!a || !b) { CHECK(0, "init"); free(ma); free(mb); return; }
+    a = make(&c, &ma); b = make(&c, &mb); p = make(&c, &mp);
+    if (!a || !b || !p) { CHECK(0, "init"); free(ma); free(mb); free(mp); return; }
     for (step = 0; step < 120; ++step) {
         couette_dsmc_advance(a, 1);
         for (sp = 1; sp <= 2; ++sp) bad += !lists_ok(a, sp);
         starve(b);
         couette_dsmc_advance(b, 1);
         for (sp = 1; sp <= 2; ++sp) bad += !lists_ok(b, sp);
+        pinch(p, 1);
+        couette_dsmc_advance(p, 1);
+        for (sp = 1; sp <= 2; ++sp) { bad += !lists_ok(p, sp); spilled += spills(p, sp); }
     }
-    CHECK(bad == 0, "%d cell lists (of 480) not their cells' particles in order", bad);
-    {   /* the starved flight does overflow (on a copy of the state) */
+    CHECK(bad == 0, "%d cell lists (of 720) not their cells' particles in order", bad);
+    CHECK(spilled > 120 * 50, "the pinched run spilled only %ld particles in 120 steps", spilled);
+    {   /* on a copy of the state: a pinched flight spills within the buffer, a starved
+           one outruns it and the counting sort makes the lists */
         size_t nb = couette_dsmc_memory_size(&c);
         couette_dsmc *t = (couette_dsmc *)malloc(nb);
         if (t) {
             memcpy(t, a, state_bytes(a));
+            pinch(t, 1);
+            CHECK(couette_dsmc__flight(t, 2) == 0 && spills(t, 2) > 0 && lists_ok(t, 2),
+                  "a pinched flight: overflow, no spills (%ld) or wrong lists", spills(t, 2));
+            memcpy(t, a, state_bytes(a));
             starve(t);
-            over = couette_dsmc__flight(t, 2);
-            CHECK(over == 1, "a starved flight reports no overflow");
+            CHECK(couette_dsmc__flight(t, 2) == 1, "a starved flight reports no overflow");
             couette_dsmc__cells(t, 2);
-            CHECK(lists_ok(t, 2), "the counting sort after an overflow");
+            CHECK(lists_ok(t, 2) && spills(t, 2) == 0, "the counting sort after an overflow");
             free(t);
         }
     }
     couette_dsmc_advance(a, 50);
-    for (step = 0; step < 50; ++step) { starve(b); couette_dsmc_advance(b, 1); }
-    {   /* bitwise the same run, lists aside (their unused room differs) */
-        long n2 = c.N2 + couette_dsmc__slack(c.N2, c.layers), n1 = c.N1 + couette_dsmc__slack(c.N1, c.layers);
-        memset((char *)a + a->off_idx[2], 0, (size_t)n2 * 4); memset((char *)b + b->off_idx[2], 0, (size_t)n2 * 4);
-        memset((char *)a + a->off_idx[1], 0, (size_t)n1 * 4); memset((char *)b + b->off_idx[1], 0, (size_t)n1 * 4);
-        starve(a); starve(b);
-        for (sp = 1; sp <= 2; ++sp) {
-            memset((char *)a + a->off_start[sp], 0, 2 * (size_t)(c.layers + 1) * 4);
-            memset((char *)b + b->off_start[sp], 0, 2 * (size_t)(c.layers + 1) * 4);
-        }
-        {
-            size_t q, nb = state_bytes(a);
-            for (q = 0; q < nb && ((char *)a)[q] == ((char *)b)[q]; ++q) {}
-            CHECK(q == nb, "a run with starved lists differs from the normal one (from byte %lu: %s)", (unsigned long)q, region(a, q));
-        }
+    for (step = 0; step < 50; ++step) { starve(b); couette_dsmc_advance(b, 1); pinch(p, 1); couette_dsmc_advance(p, 1); }
+    {   /* bitwise the same runs, lists aside (their unused room differs) */
+        size_t q, nb = state_bytes(a);
+        zero_lists(a); zero_lists(b); zero_lists(p);
+        starve(a); starve(b); starve(p);
+        for (q = 0; q < nb && ((char *)a)[q] == ((char *)b)[q]; ++q) {}
+        CHECK(q == nb, "a run with starved lists differs from the normal one (from byte %lu: %s)", (unsigned long)q, region(a, q));
+        for (q = 0; q < nb && ((char *)a)[q] == ((char *)p)[q]; ++q) {}
+        CHECK(q == nb, "a run with pinched lists differs from the normal one (from byte %lu: %s)", (unsigned long)q, region(a, q));
     }
-    free(ma); free(mb);
+    free(ma); free(mb); free(mp);
 }
 
-/* equilibrium collision frequency: each hard sphere collides nu_HS = n pi sigma^2 <g>
-   = 4 sqrt(pi) n sigma^2 sqrt(T/m) times per unit time; with the paper's l-bar,
-   n sigma^2 = 3/(4(1+alpha22) sqrt(2 pi)), so nu_HS = 3/(2(1+alpha22)) at T_w */
 static void test_boltzmann_collisions(void)
 {
     couette_dsmc_config c;
