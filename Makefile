@@ -42,7 +42,7 @@ $(B)/couette-sim-mpi: examples/simulate.c $(HDR) $(DHDR) | $(B)
 # ---- tests: C99 and C11 with warnings as errors, ASan+UBSan, link tests ----
 TESTS := $(B)/test_c99 $(B)/test_c11 $(B)/test_sanitize $(B)/test_solver $(B)/test_solver_sanitize_quick \
          $(B)/test_link $(B)/test_static \
-         $(B)/test_simd $(B)/test_simd_native $(B)/test_simd_avx2 $(B)/test_cpp11 $(B)/test_cpp11_clang $(B)/test_cpp17_clang \
+         $(B)/test_simd $(B)/test_simd_native $(B)/test_simd_avx2 $(B)/test_simd_gnu $(B)/test_cpp11 $(B)/test_cpp11_clang $(B)/test_cpp17_clang \
          $(B)/test_dsmc $(B)/test_dsmc_c11_quick $(B)/test_dsmc_sanitize_quick \
          $(B)/test_payback $(B)/test_payback_energy $(B)/test_payback_none \
          $(B)/fuzz_checkpoint $(B)/fuzz_points tests/test_cli.sh tests/test_scale.sh
@@ -73,6 +73,10 @@ $(B)/test_simd_native: tests/simd_a.c tests/simd_b.c tests/simd_run.h $(DHDR) | 
 	$(CC) $(CFLAGS) $(NATIVE) -std=c99 $(WARN) -o $@ tests/simd_a.c tests/simd_b.c $(LDLIBS)
 $(B)/test_simd_avx2: tests/simd_a.c tests/simd_b.c tests/simd_run.h $(DHDR) | $(B)
 	$(CC) $(CFLAGS) -mavx2 -std=c99 $(WARN) -o $@ tests/simd_a.c tests/simd_b.c $(LDLIBS)
+# and in gcc's GNU dialect with FMA, where gcc contracts a * b + c unless the header
+# turns that off (it did not: 4 of 5 cases failed)
+$(B)/test_simd_gnu: tests/simd_a.c tests/simd_b.c tests/simd_run.h $(DHDR) | $(B)
+	$(CC) $(CFLAGS) -mavx2 -mfma -std=gnu11 $(WARN) -o $@ tests/simd_a.c tests/simd_b.c $(LDLIBS)
 
 # C++ hosts: both headers as C++ (their _STATIC copy) against the C copy of
 # tests/cpp_ref.c, bitwise; $(CXX) at C++11, $(CLANGXX) at C++11 and C++17

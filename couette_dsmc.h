@@ -350,9 +350,18 @@ COUETTE_DSMC_DEF void couette_xoshiro256_fill(void *g, uint64_t *buf, size_t n);
 #define COUETTE_DSMC__TALLY8 0
 #endif
 /* a * b + c must stay two roundings (the lanes do them apart): clang contracts them
-   into a fused multiply-add by default where the target has one */
+   into a fused multiply-add by default where the target has one, and gcc in its GNU
+   modes (its default -std=gnu17, not -std=c99) where the target has FMA (-march=native
+   on most x86-64 since 2013), ignoring the standard pragma: measured, tests/simd_a.c
+   built with plain gcc -O2 -march=native failed 4 of its 5 cases, the SIMD lanes and
+   the scalar loop contracted differently. So contraction is off for the whole
+   implementation (restored at its end for the including file). */
 #if defined(__clang__)
 #pragma STDC FP_CONTRACT OFF
+#elif defined(__GNUC__)
+#pragma GCC push_options
+#pragma GCC optimize("fp-contract=off")
+#define COUETTE_DSMC__GCC_OPTIONS_PUSHED 1
 #endif
 
 #ifndef COUETTE_DSMC_EXP
@@ -3254,6 +3263,9 @@ COUETTE_DSMC_DEF int couette_dsmc_checkpoint_load(const void *buf, size_t size, 
     return COUETTE_DSMC_OK;
 }
 
+#ifdef COUETTE_DSMC__GCC_OPTIONS_PUSHED
+#pragma GCC pop_options
+#endif
 #endif /* COUETTE_DSMC__IMPLEMENTATION_DONE */
 #endif /* COUETTE_DSMC_IMPLEMENTATION */
 

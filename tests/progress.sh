@@ -7,4 +7,4 @@
 #                     printed every few tenths of a second) have reached P %
 wait_until() { n=0; while ! eval "$1"; do sleep 0.05; n=$((n + 1)); [ "$n" -lt 1200 ] || return 1; done; }
 cpu_ticks() { awk '{ print $14 + $15 }' "/proc/$1/stat" 2>/dev/null || echo 0; }
-reached() { awk -v P="$2" '{ for (i = 1; i <= NF; ++i) if ($i ~ /^[0-9]+%$/) p = $i + 0 } END { exit !(p >= P) }' "$1"; }
+reached() { [ -f "$1" ] && awk -v P="$2" '{ for (i = 1; i <= NF; ++i) if ($i ~ /^[0-9]+%$/) p = $i + 0 } END { exit !(p >= P) }' "$1"; }
