@@ -622,6 +622,13 @@ static long couette_dsmc__spill_cap(long n, int M)
     return n > 0 ? (long)(0.15 * COUETTE_DSMC_SQRT((double)n * (double)M)) + 64 : 0;
 }
 
+/* where a species' spill buffer starts in its list array (after the lists' room) */
+static long couette_dsmc__spill_at(const couette_dsmc *s, int sp)
+{
+    const long n = sp == 1 ? s->cfg.N1 : s->cfg.N2;
+    return n + couette_dsmc__slack(n, s->cfg.layers);
+}
+
 /* the int32 words of a species' list array: the lists and their room, the spills */
 static long couette_dsmc__list_words(long n, int M)
 {
@@ -745,6 +752,11 @@ COUETTE_DSMC_DEF size_t couette_dsmc_memory_size(const couette_dsmc_config *c)
 static size_t couette_dsmc__gap(const void *mem)
 {
     return (size_t)((COUETTE_DSMC__ALIGN - (uintptr_t)mem % COUETTE_DSMC__ALIGN) % COUETTE_DSMC__ALIGN);
+}
+
+static couette_dsmc *couette_dsmc__place(void *mem)
+{
+    return (couette_dsmc *)(void *)((char *)mem + couette_dsmc__gap(mem));
 }
 
 /* ---------------------------------------------------------------------------------
@@ -1225,6 +1237,20 @@ static COUETTE_DSMC__HOT_INLINE int couette_dsmc__move_two(couette_dsmc__pass_ct
 #endif
 
 #if COUETTE_DSMC__WIDE
+/* the layers of a group's W particles (J their layer indices) into L, and the
+   clock's sum after their hazards, particle after particle as the scalar path adds
+   them */
+static COUETTE_DSMC__HOT_INLINE uint64_t couette_dsmc__group_layers(const couette_dsmc__lay *F, const int32_t *J, int W,
+                                                                    uint64_t hz, const couette_dsmc__lay **L)
+{
+    int i;
+    for (i = 0; i < W; ++i) {                        /* y in [-h, h]: J in [0, M] */
+        L[i] = F + (uint32_t)J[i];
+        hz += L[i]->lam;
+    }
+    return hz;
+}
+
 /* Particles from k on, W at a time (W = 8 AVX-512 or 4 AVX2 lanes), up to e or the
    first group in which one relaxes or meets a wall (left unchanged: the caller takes
    the scalar path for it); returns where it stopped. The layer fields are read as
@@ -1249,13 +1275,9 @@ static long couette_dsmc__move_wide(couette_dsmc__pass_ctx *P, long k, long e)
     for (; k + W <= e; k += W) {
         const __m512d y = _mm512_loadu_pd(Y + k);
         __m512d r[4], t[4], f, gx, gy, gz, x, v, w, yn;
-        uint64_t hz = hz0;
+        uint64_t hz;
         _mm256_storeu_si256((__m256i *)(void *)J, _mm512_cvttpd_epi32(_mm512_mul_pd(_mm512_add_pd(y, H), INV)));
-        for (i = 0; i < W; ++i) {                    /* y in [-h, h]: J in [0, M] */
-            L[i] = F + (uint32_t)J[i];
-            hz += L[i]->lam;
-        }
-        if (hz > E) break;
+        if ((hz = couette_dsmc__group_layers(F, J, W, hz0, L)) > E) break;
         for (i = 0; i < 4; ++i)                      /* particles i | i + 4: (f gx gy gz | f gx gy gz) */
             r[i] = _mm512_insertf64x4(_mm512_castpd256_pd512(_mm256_loadu_pd(&L[i]->f)), _mm256_loadu_pd(&L[i + 4]->f), 1);
         t[0] = _mm512_unpacklo_pd(r[0], r[1]); t[1] = _mm512_unpackhi_pd(r[0], r[1]);   /* (f0 f1 | gy0 gy1 | f4 f5 | gy4 gy5), */
@@ -1277,13 +1299,9 @@ static long couette_dsmc__move_wide(couette_dsmc__pass_ctx *P, long k, long e)
     for (; k + W <= e; k += W) {
         const __m256d y = _mm256_loadu_pd(Y + k);
         __m256d r[4], t[4], f, gx, gy, gz, x, v, w, yn;
-        uint64_t hz = hz0;
+        uint64_t hz;
         _mm_storeu_si128((__m128i *)(void *)J, _mm256_cvttpd_epi32(_mm256_mul_pd(_mm256_add_pd(y, H), INV)));
-        for (i = 0; i < W; ++i) {
-            L[i] = F + (uint32_t)J[i];
-            hz += L[i]->lam;
-        }
-        if (hz > E) break;
+        if ((hz = couette_dsmc__group_layers(F, J, W, hz0, L)) > E) break;
         for (i = 0; i < 4; ++i) r[i] = _mm256_loadu_pd(&L[i]->f);                       /* (f gx gy gz) of particle i */
         t[0] = _mm256_unpacklo_pd(r[0], r[1]); t[1] = _mm256_unpackhi_pd(r[0], r[1]);   /* (f0 f1 gy0 gy1), (gx0 gx1 gz0 gz1) */
         t[2] = _mm256_unpacklo_pd(r[2], r[3]); t[3] = _mm256_unpackhi_pd(r[2], r[3]);
@@ -1551,9 +1569,10 @@ static COUETTE_DSMC__HOT_INLINE void couette_dsmc__pass_body(couette_dsmc *s, in
    lists are made by the counting sort (couette_dsmc__cells, packed). Either way a
    list holds its cell's particles in increasing order, the same lists (a collision's
    candidates are the same particles: trajectories bitwise those of the lists without
-   spills, checked against the header before them). The trajectories are the full pass's bitwise (its
-   drag is f = 1, g = 0 here: f v + g = v exactly, but for the sign of a zero), the
-   walls are met in the same particle order, so the random numbers are the same. The
+   spills, checked against the header before them). The trajectories are the full
+   pass's bitwise (its drag is f = 1, g = 0 here: f v + g = v exactly, but for the sign
+   of a zero), the walls are met in the same particle order, so the random numbers are
+   the same. The
    per-step moments are then the counts alone (couette_dsmc_instant counts the
    particles itself in this mode); sampling steps take the full pass and the sort.
    --------------------------------------------------------------------------------- */
@@ -1619,7 +1638,6 @@ static COUETTE_DSMC__HOT_INLINE int32_t couette_dsmc__fly_one(couette_dsmc *s, i
     double *Y = F->Y;
     const double h = F->h, y = Y[k];
     double yn = y + F->VY[k] * F->dt;
-    int J;
     if (COUETTE_DSMC_FABS(yn) > h) {
         double t[3];
         t[0] = F->VX[k]; t[1] = F->VY[k]; t[2] = F->VZ[k];
@@ -1627,8 +1645,7 @@ static COUETTE_DSMC__HOT_INLINE int32_t couette_dsmc__fly_one(couette_dsmc *s, i
         F->VX[k] = t[0]; F->VY[k] = t[1]; F->VZ[k] = t[2];
     }
     Y[k] = yn;
-    J = (int)((yn + h) * F->inv_dy);
-    return J < F->M ? J : F->M - 1;
+    return couette_dsmc__cell_of(yn, h, F->inv_dy, F->M);
 }
 
 /* The particles go in blocks: first the flights of a block, with their cells into J[]
@@ -1647,7 +1664,7 @@ static int couette_dsmc__flight(couette_dsmc *s, int sp)
     const int M = s->cfg.layers;
     const int32_t m = (int32_t)(room / M);
     double *acc = COUETTE_DSMC__PTR(s, s->off_acc[sp], double);
-    int32_t *idx = COUETTE_DSMC__PTR(s, s->off_idx[sp], int32_t), *spill = idx + (n + room);
+    int32_t *idx = COUETTE_DSMC__PTR(s, s->off_idx[sp], int32_t), *spill = idx + couette_dsmc__spill_at(s, sp);
     int32_t *start = COUETTE_DSMC__PTR(s, s->off_start[sp], int32_t), *end = start + (M + 1), *sps = end + (M + 1);
     int32_t J[COUETTE_DSMC__BLOCK];
     couette_dsmc__fly_ctx F;
@@ -1845,15 +1862,15 @@ static COUETTE_DSMC__HOT_INLINE void couette_dsmc__prefetch3(const double *x, co
 /* A cell's list: f entries in the room at L, then the spills at X (n in all) */
 typedef struct { const int32_t *L, *X; uint32_t f, n; } couette_dsmc__list;
 
-static COUETTE_DSMC__HOT_INLINE couette_dsmc__list couette_dsmc__list_of(const couette_dsmc *s, int sp, int I)
+/* cell I's list of species sp, whose spill buffer starts at spills */
+static COUETTE_DSMC__HOT_INLINE couette_dsmc__list couette_dsmc__list_of(const couette_dsmc *s, int sp, int I, const int32_t *spills)
 {
-    const long np = sp == 1 ? s->cfg.N1 : s->cfg.N2;
     const int M = s->cfg.layers;
     const int32_t *idx = COUETTE_DSMC__CPTR(s, s->off_idx[sp], int32_t), *st = COUETTE_DSMC__CPTR(s, s->off_start[sp], int32_t);
     const int32_t *sps = st + 2 * (M + 1);
     couette_dsmc__list l;
     l.L = idx + st[I];
-    l.X = idx + (np + couette_dsmc__slack(np, M)) + sps[I];
+    l.X = spills + sps[I];
     l.f = (uint32_t)(st[(M + 1) + I] - st[I]);
     l.n = l.f + (uint32_t)(sps[I + 1] - sps[I]);
     return l;
@@ -1885,9 +1902,11 @@ static void couette_dsmc__collide(couette_dsmc *s)
     double *Z2 = COUETTE_DSMC__PTR(s, s->off_p[2][3], double);
     double *X1 = COUETTE_DSMC__PTR(s, s->off_p[1][1], double), *Y1 = COUETTE_DSMC__PTR(s, s->off_p[1][2], double);
     double *Z1 = COUETTE_DSMC__PTR(s, s->off_p[1][3], double);
+    const int32_t *sp2 = COUETTE_DSMC__CPTR(s, s->off_idx[2], int32_t) + couette_dsmc__spill_at(s, 2);
+    const int32_t *sp1 = COUETTE_DSMC__CPTR(s, s->off_idx[1], int32_t) + couette_dsmc__spill_at(s, 1);
     int32_t A[COUETTE_DSMC__LOOK], B[COUETTE_DSMC__LOOK];
     for (I = 0; I < M; ++I) {                       /* cell I's lists */
-        const couette_dsmc__list l2 = couette_dsmc__list_of(s, 2, I), l1 = c->N1 ? couette_dsmc__list_of(s, 1, I) : l2;
+        const couette_dsmc__list l2 = couette_dsmc__list_of(s, 2, I, sp2), l1 = c->N1 ? couette_dsmc__list_of(s, 1, I, sp1) : l2;
         long n2 = l2.n, n1 = c->N1 ? l1.n : 0, nc, q;
         if (n2 >= 2) {                                            /* gas-gas */
             double gmax = gm[I];
@@ -1965,7 +1984,7 @@ COUETTE_DSMC_DEF int couette_dsmc_init(void *mem, size_t size, const couette_dsm
     if (!mem || !out || couette_dsmc_config_check(c, 0, 0) != COUETTE_DSMC_OK) return COUETTE_DSMC_EINVAL;
     need = couette_dsmc__layout(c, 0);
     if (size < gap || size - gap < need) return COUETTE_DSMC_ENOMEM;
-    s = (couette_dsmc *)(void *)((char *)mem + gap);
+    s = couette_dsmc__place(mem);
     COUETTE_DSMC_MEMSET(s, 0, need);
     s->magic = COUETTE_DSMC__MAGIC;
     s->version = COUETTE_DSMC_FORMAT_VERSION;
@@ -3211,7 +3230,7 @@ static int couette_dsmc__validate(const void *buf, size_t size, void *mem, size_
     const unsigned char *img = (const unsigned char *)buf;
     uint64_t h = COUETTE_DSMC__HASH0, want;
     size_t hw = 0, gap = couette_dsmc__gap(mem);
-    couette_dsmc *s = mem ? (couette_dsmc *)(void *)((char *)mem + gap) : 0;
+    couette_dsmc *s = mem ? couette_dsmc__place(mem) : 0;
     int st = couette_dsmc__check_header(buf, size, &hdr, !mem, msg, len);
     if (st != COUETTE_DSMC_OK) return st;
     if (!mem) return couette_dsmc__why(msg, len, COUETTE_DSMC_EINVAL, "header valid; no memory given to check the state in");
@@ -3256,7 +3275,7 @@ COUETTE_DSMC_DEF int couette_dsmc_checkpoint_load(const void *buf, size_t size, 
     couette_dsmc *s;
     int st = couette_dsmc__validate(buf, size, out ? mem : 0, memsize, 0, 0);
     if (st != COUETTE_DSMC_OK) return st;
-    s = (couette_dsmc *)(void *)((char *)mem + couette_dsmc__gap(mem));
+    s = couette_dsmc__place(mem);
     s->fill = fill;
     s->fill_state = fill_state;
     *out = s;

@@ -63,10 +63,7 @@ static uint64_t rnd(void) { uint64_t x; couette_xoshiro256_fill(&g_rng, &x, 1); 
 static long rndn(long n) { return (long)(rnd() % (uint64_t)n); }
 
 /* where the state lives in a block of caller memory: its first 64-byte boundary */
-static couette_dsmc *state_in(void *mem)
-{
-    return (couette_dsmc *)(void *)((char *)mem + couette_dsmc__gap(mem));
-}
+static couette_dsmc *state_in(void *mem) { return couette_dsmc__place(mem); }
 
 static void rehash(unsigned char *img, size_t bytes)
 {

@@ -765,7 +765,8 @@ static int lists_ok(const couette_dsmc *s, int sp)
     int I;
     if (sps[0] != 0) return 0;
     for (I = 0; I < M; ++I) {
-        const couette_dsmc__list l = couette_dsmc__list_of(s, sp, I);
+        const couette_dsmc__list l = couette_dsmc__list_of(s, sp, I, COUETTE_DSMC__CPTR(s, s->off_idx[sp], int32_t) +
+                                                                         couette_dsmc__spill_at(s, sp));
         uint32_t r;
         if (st[I] < 0 || en[I] < st[I] || (I > 0 && st[I] < en[I - 1]) || sps[I + 1] < sps[I]) return 0;
         for (r = 0; r < l.n; ++r) {
