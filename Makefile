@@ -42,7 +42,7 @@ $(B)/couette-sim-mpi: examples/simulate.c $(HDR) $(DHDR) | $(B)
 # ---- tests: C99 and C11 with warnings as errors, ASan+UBSan, link tests ----
 TESTS := $(B)/test_c99 $(B)/test_c11 $(B)/test_sanitize $(B)/test_solver $(B)/test_solver_sanitize_quick \
          $(B)/test_link $(B)/test_static \
-         $(B)/test_simd $(B)/test_simd_native $(B)/test_simd_avx2 $(B)/test_simd_gnu $(B)/test_cpp11 $(B)/test_cpp11_clang $(B)/test_cpp17_clang \
+         $(B)/test_simd $(B)/test_simd_native $(B)/test_simd_avx2 $(B)/test_simd_gnu $(B)/test_cpp11 $(B)/test_cpp11_native $(B)/test_cpp11_clang $(B)/test_cpp17_clang \
          $(B)/test_dsmc $(B)/test_dsmc_c11_quick $(B)/test_dsmc_sanitize_quick \
          $(B)/test_payback $(B)/test_payback_energy $(B)/test_payback_none \
          $(B)/fuzz_checkpoint $(B)/fuzz_points tests/test_cli.sh tests/test_scale.sh
@@ -85,6 +85,9 @@ $(B)/cpp_ref.o: tests/cpp_ref.c tests/cpp_cases.h $(HDR) $(DHDR) | $(B)
 	$(CC) $(CFLAGS) -std=c99 $(WARN) -c -o $@ $<
 $(B)/test_cpp11: $(CPPTEST)
 	$(CXX) $(CXXFLAGS) -std=c++11 $(WARN) -o $@ $< $(B)/cpp_ref.o $(LDLIBS)
+# the same for this CPU (g++'s own AVX-512 intrinsics had made -Werror fail here)
+$(B)/test_cpp11_native: $(CPPTEST)
+	$(CXX) $(CXXFLAGS) $(NATIVE) -std=c++11 $(WARN) -o $@ $< $(B)/cpp_ref.o $(LDLIBS)
 $(B)/test_cpp11_clang: $(CPPTEST)
 	$(CLANGXX) $(CXXFLAGS) -std=c++11 $(WARN) -o $@ $< $(B)/cpp_ref.o $(LDLIBS)
 $(B)/test_cpp17_clang: $(CPPTEST)

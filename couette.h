@@ -255,6 +255,19 @@ COUETTE_DEF int couette_brent(couette_fn f, void *ctx, double lo, double hi, dou
 #define COUETTE_POW(x, y) pow(x, y)
 #endif
 
+/* Every a * b + c is two roundings, in every host: without this g++ (any -std, and
+   gcc in its GNU C dialects) and clang fuse them into multiply-adds where the target
+   has FMA (-march=native), and a C++ host then got other last bits than a C one for
+   the same call (tests/test_cpp.cpp built -march=native: 413 of 957 special-function
+   values). Restored at the end of the implementation for the including file. */
+#if defined(__clang__)
+#pragma STDC FP_CONTRACT OFF
+#elif defined(__GNUC__)
+#pragma GCC push_options
+#pragma GCC optimize("fp-contract=off")
+#define COUETTE__GCC_OPTIONS_PUSHED 1
+#endif
+
 #define COUETTE__SQRTPI 1.7724538509055160273
 #define COUETTE__ISFINITE(x) ((x) - (x) == 0.0)   /* false for NaN and +-Inf */
 
@@ -2893,6 +2906,9 @@ COUETTE_DEF int couette_a_min(int d, double alpha22, double *a_min, double *gamm
     return COUETTE_ENOCONVERGE;
 }
 
+#ifdef COUETTE__GCC_OPTIONS_PUSHED
+#pragma GCC pop_options
+#endif
 #endif /* COUETTE__IMPLEMENTATION_DONE */
 #endif /* COUETTE_IMPLEMENTATION */
 

@@ -363,6 +363,15 @@ COUETTE_DSMC_DEF void couette_xoshiro256_fill(void *g, uint64_t *buf, size_t n);
 #pragma GCC optimize("fp-contract=off")
 #define COUETTE_DSMC__GCC_OPTIONS_PUSHED 1
 #endif
+/* g++ (12, C++ only) warns of `__Y = __Y` inside its own AVX-512 intrinsics (the
+   idiom avx512fintrin.h uses for an undefined vector) once they are inlined here:
+   51 false -Wmaybe-uninitialized, an error under -Werror; silenced for the
+   implementation in those builds only (restored at its end) */
+#if defined(__cplusplus) && defined(__GNUC__) && !defined(__clang__) && defined(__AVX512F__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#define COUETTE_DSMC__GCC_DIAGNOSTIC_PUSHED 1
+#endif
 
 #ifndef COUETTE_DSMC_EXP
 #define COUETTE_DSMC_EXP(x) exp(x)
@@ -3282,6 +3291,9 @@ COUETTE_DSMC_DEF int couette_dsmc_checkpoint_load(const void *buf, size_t size, 
     return COUETTE_DSMC_OK;
 }
 
+#ifdef COUETTE_DSMC__GCC_DIAGNOSTIC_PUSHED
+#pragma GCC diagnostic pop
+#endif
 #ifdef COUETTE_DSMC__GCC_OPTIONS_PUSHED
 #pragma GCC pop_options
 #endif

@@ -7,6 +7,15 @@
 #include <math.h>
 #include <stdlib.h>
 
+/* the cases' own arithmetic (their inputs, e.g. -9 + 0.04537 i) unfused in both
+   languages, or g++ and clang fuse it where the target has FMA and the two copies
+   feed the library different inputs (the headers see to their own code) */
+#if defined(__clang__)
+#pragma STDC FP_CONTRACT OFF
+#elif defined(__GNUC__)
+#pragma GCC optimize("fp-contract=off")
+#endif
+
 enum {
     CASES_SPECIAL,      /* erfcx, Dawson, F, Ghat, Hhat, thresholds, Brent */
     CASES_INTEGRALS,    /* couette_integrals_eval, every field */
