@@ -259,7 +259,8 @@ COUETTE_DEF int couette_brent(couette_fn f, void *ctx, double lo, double hi, dou
    gcc in its GNU C dialects) and clang fuse them into multiply-adds where the target
    has FMA (-march=native), and a C++ host then got other last bits than a C one for
    the same call (tests/test_cpp.cpp built -march=native: 32 of 957 special-function
-   values, 188 of 1024 integrals, 93 of 714 gas and 208 of 796 impurity values). Restored at the end of the implementation for the including file. */
+   values, 188 of 1024 integrals, 93 of 714 gas and 208 of 796 impurity values).
+   Restored at the end of the implementation for the including file. */
 #if defined(__clang__)
 #pragma STDC FP_CONTRACT OFF
 #elif defined(__GNUC__)
