@@ -496,15 +496,19 @@ COUETTE_DSMC_DEF const char *couette_dsmc_strerror(int status)
 #if defined(__GNUC__) || defined(__clang__)
 #define COUETTE_DSMC__COLD __attribute__((noinline, cold))
 #define COUETTE_DSMC__HOT_INLINE __attribute__((always_inline)) inline
+#define COUETTE_DSMC__NOINLINE __attribute__((noinline))
 #else
 #define COUETTE_DSMC__COLD
 #define COUETTE_DSMC__HOT_INLINE inline
+#define COUETTE_DSMC__NOINLINE
 #endif
-/* a hint that the line at p will be written soon (no effect on the results) */
+/* hints that the line at p will be written, or read, soon (no effect on the results) */
 #if defined(__GNUC__) || defined(__clang__)
 #define COUETTE_DSMC__PREFETCHW(p) __builtin_prefetch((p), 1)
+#define COUETTE_DSMC__PREFETCH(p) __builtin_prefetch((p), 0)
 #else
 #define COUETTE_DSMC__PREFETCHW(p) ((void)0)
+#define COUETTE_DSMC__PREFETCH(p) ((void)0)
 #endif
 
 static uint64_t couette_dsmc__rotl(uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
@@ -1657,6 +1661,45 @@ static COUETTE_DSMC__HOT_INLINE int32_t couette_dsmc__fly_one(couette_dsmc *s, i
     return couette_dsmc__cell_of(yn, h, F->inv_dy, F->M);
 }
 
+/* The filing of a block's particles b .. b + e - 1 (cells J) into their cells' lists
+   or, where a cell's room is full, the spill buffer (ns spills so far; returns the new
+   count). With `ahead`, each filing also prefetches, for writing, the line 32 entries
+   on in its cell's list: the 200-odd lists are as many write streams, more than the
+   hardware prefetchers follow, and once they outgrow the caches a line's first store
+   waited for its read (perf: the store to the list the hottest instruction of the
+   flight). Measured on the SPARTA problem (tests/sparta/rate.c, interleaved): 6-7 %
+   faster at 4e6 particles, 4 % at 2e6, 1-2 % at 1.2e6, 1 % slower at 4e5, where the
+   lists stay in the caches; so it is on from COUETTE_DSMC__AHEAD_FROM particles in all.
+   (idx + q + 32 stays in the block: after the lists come the spill buffer's >= 64
+   entries.) */
+#define COUETTE_DSMC__AHEAD_FROM (1L << 20)
+
+/* the lists outgrow the caches: the prefetches of the filing and the collisions pay */
+static int couette_dsmc__lists_big(const couette_dsmc *s)
+{
+    return s->cfg.N1 + s->cfg.N2 >= COUETTE_DSMC__AHEAD_FROM;
+}
+
+static COUETTE_DSMC__HOT_INLINE long couette_dsmc__file(int32_t *idx, const int32_t *start, int32_t *end, int32_t *sps,
+                                                       int32_t *spill, long cap, long ns, const int32_t *J, long b, int e,
+                                                       const int ahead)
+{
+    int i;
+    for (i = 0; i < e; ++i) {
+        const int32_t j = J[i], q = end[j];
+        if (q < start[j + 1]) {                  /* start[M] <= n + room: the lists' end */
+            idx[q] = (int32_t)(b + i);
+            if (ahead) COUETTE_DSMC__PREFETCHW(idx + q + 32);
+            end[j] = q + 1;
+        } else {                                 /* full: to the spills (counted in sps) */
+            if (ns < cap) spill[ns] = (int32_t)(b + i);
+            ++ns;
+            ++sps[j];
+        }
+    }
+    return ns;
+}
+
 /* The particles go in blocks: first the flights of a block, with their cells into J[]
    (SSE2 pairs where neither meets a wall, the scalar path's operations lane by lane),
    then the filing, which is the loop's cost (the cursor's load and store a particle,
@@ -1670,7 +1713,7 @@ static int couette_dsmc__flight(couette_dsmc *s, int sp)
 {
     const long n = sp == 1 ? s->cfg.N1 : s->cfg.N2, room = couette_dsmc__slack(n, s->cfg.layers);
     const long cap = couette_dsmc__spill_cap(n, s->cfg.layers);
-    const int M = s->cfg.layers;
+    const int M = s->cfg.layers, big = couette_dsmc__lists_big(s);
     const int32_t m = (int32_t)(room / M);
     double *acc = COUETTE_DSMC__PTR(s, s->off_acc[sp], double);
     int32_t *idx = COUETTE_DSMC__PTR(s, s->off_idx[sp], int32_t), *spill = idx + couette_dsmc__spill_at(s, sp);
@@ -1708,17 +1751,8 @@ static int couette_dsmc__flight(couette_dsmc *s, int sp)
         }
 #endif
         for (; i < e; ++i) J[i] = couette_dsmc__fly_one(s, sp, &F, b + i);
-        for (i = 0; i < e; ++i) {
-            const int32_t j = J[i], q = end[j];
-            if (q < start[j + 1]) {              /* start[M] <= n + room: the lists' end */
-                idx[q] = (int32_t)(b + i);
-                end[j] = q + 1;
-            } else {                             /* full: to the spills (counted in sps) */
-                if (ns < cap) spill[ns] = (int32_t)(b + i);
-                ++ns;
-                ++sps[j];
-            }
-        }
+        if (big) ns = couette_dsmc__file(idx, start, end, sps, spill, cap, ns, J, b, e, 1);
+        else ns = couette_dsmc__file(idx, start, end, sps, spill, cap, ns, J, b, e, 0);
     }
     COUETTE_DSMC_MEMSET(acc, 0, (size_t)(M + 1) * COUETTE_DSMC__ACC * sizeof(double));
     for (I = 0; I < M; ++I) acc[COUETTE_DSMC__ACC * I] = (double)(end[I] - start[I] + sps[I]);
@@ -1860,8 +1894,14 @@ static COUETTE_DSMC__HOT_INLINE int couette_dsmc__accept(couette_dsmc *s, double
    the acceptance test's unpredictable branch keeps the processor from overlapping
    one pair's misses with the next one's. The pairs are independent uniform draws,
    so drawing them early changes nothing in the law; a pair's velocities are read
-   when it collides, after the collisions before it. */
+   when it collides, after the collisions before it. In two stages: when a pair is
+   drawn its two list entries are prefetched, and HALF pairs later (HALF pairs before
+   it collides) they are read and the velocities prefetched; reading the entries at
+   once had waited on them once the lists outgrew the caches (perf, SPARTA problem at
+   4e6: the loads after the entries' reads and the prefetches that need them, 3/4 of
+   the collisions' samples). The draws are the same, in the same order. */
 #define COUETTE_DSMC__LOOK 16
+#define COUETTE_DSMC__HALF 8
 
 static COUETTE_DSMC__HOT_INLINE void couette_dsmc__prefetch3(const double *x, const double *y, const double *z, int32_t k)
 {
@@ -1891,14 +1931,54 @@ static COUETTE_DSMC__HOT_INLINE int32_t couette_dsmc__at(const couette_dsmc__lis
     return r < l->f ? l->L[r] : l->X[r - l->f];
 }
 
-/* a gas-gas candidate pair of a cell's list (n >= 2 entries): two distinct entries */
-static COUETTE_DSMC__HOT_INLINE void couette_dsmc__pair22(couette_dsmc *s, const couette_dsmc__list *l, int32_t *a, int32_t *b)
+/* prefetches entry r of a list */
+static COUETTE_DSMC__HOT_INLINE void couette_dsmc__prefetch_at(const couette_dsmc__list *l, uint32_t r)
 {
-    const uint32_t r1 = couette_dsmc__index(s, l->n), r2 = couette_dsmc__index(s, l->n - 1);
-    *a = couette_dsmc__at(l, r1); *b = couette_dsmc__at(l, r2 + (r2 >= r1));
+    COUETTE_DSMC__PREFETCH(r < l->f ? l->L + r : l->X + (r - l->f));
 }
 
-static void couette_dsmc__collide(couette_dsmc *s)
+/* a gas-gas candidate pair of a cell's list (n >= 2 entries): two distinct entries'
+   positions, their lines prefetched if `ahead` */
+static COUETTE_DSMC__HOT_INLINE void couette_dsmc__pair22(couette_dsmc *s, const couette_dsmc__list *l, uint32_t *a, uint32_t *b,
+                                                         const int ahead)
+{
+    const uint32_t r1 = couette_dsmc__index(s, l->n), r2 = couette_dsmc__index(s, l->n - 1);
+    *a = r1; *b = r2 + (r2 >= r1);
+    if (ahead) { couette_dsmc__prefetch_at(l, *a); couette_dsmc__prefetch_at(l, *b); }
+}
+
+/* an impurity-gas candidate pair: an entry of the impurity's list l1 and one of the
+   gas's l2, positions, their lines prefetched if `ahead` */
+static COUETTE_DSMC__HOT_INLINE void couette_dsmc__pair12(couette_dsmc *s, const couette_dsmc__list *l1, const couette_dsmc__list *l2,
+                                                         uint32_t *a, uint32_t *b, const int ahead)
+{
+    *a = couette_dsmc__index(s, l1->n); *b = couette_dsmc__index(s, l2->n);
+    if (ahead) { couette_dsmc__prefetch_at(l1, *a); couette_dsmc__prefetch_at(l2, *b); }
+}
+
+/* a drawn pair's particles into slot t, from their list positions ra, rb (lists la,
+   lb), their velocities prefetched */
+static COUETTE_DSMC__HOT_INLINE void couette_dsmc__resolve(const couette_dsmc__list *la, const couette_dsmc__list *lb, uint32_t ra,
+                                                          uint32_t rb, int32_t *A, int32_t *B, int t, double *const *va,
+                                                          double *const *vb)
+{
+    A[t] = couette_dsmc__at(la, ra); B[t] = couette_dsmc__at(lb, rb);
+    couette_dsmc__prefetch3(va[0], va[1], va[2], A[t]); couette_dsmc__prefetch3(vb[0], vb[1], vb[2], B[t]);
+}
+
+/* a pair just drawn (positions ra, rb) into slot t: staged, its positions, to be
+   resolved HALF pairs later; else resolved now */
+static COUETTE_DSMC__HOT_INLINE void couette_dsmc__drawn(const couette_dsmc__list *la, const couette_dsmc__list *lb, uint32_t ra,
+                                                        uint32_t rb, uint32_t *RA, uint32_t *RB, int32_t *A, int32_t *B, int t,
+                                                        double *const *va, double *const *vb, const int staged)
+{
+    if (staged) { RA[t] = ra; RB[t] = rb; }
+    else couette_dsmc__resolve(la, lb, ra, rb, A, B, t, va, vb);
+}
+
+/* The collisions of every cell; `staged`: a pair's list entries read HALF pairs
+   after its draw (see COUETTE_DSMC__LOOK), else at once */
+static COUETTE_DSMC__HOT_INLINE void couette_dsmc__collide_cells(couette_dsmc *s, const int staged)
 {
     const couette_dsmc_config *c = &s->cfg;
     int M = c->layers, I;
@@ -1913,6 +1993,8 @@ static void couette_dsmc__collide(couette_dsmc *s)
     double *Z1 = COUETTE_DSMC__PTR(s, s->off_p[1][3], double);
     const int32_t *sp2 = COUETTE_DSMC__CPTR(s, s->off_idx[2], int32_t) + couette_dsmc__spill_at(s, 2);
     const int32_t *sp1 = COUETTE_DSMC__CPTR(s, s->off_idx[1], int32_t) + couette_dsmc__spill_at(s, 1);
+    double *const v2[3] = {X2, Y2, Z2}, *const v1[3] = {X1, Y1, Z1};
+    uint32_t RA[COUETTE_DSMC__LOOK], RB[COUETTE_DSMC__LOOK], ra, rb;
     int32_t A[COUETTE_DSMC__LOOK], B[COUETTE_DSMC__LOOK];
     for (I = 0; I < M; ++I) {                       /* cell I's lists */
         const couette_dsmc__list l2 = couette_dsmc__list_of(s, 2, I, sp2), l1 = c->N1 ? couette_dsmc__list_of(s, 1, I, sp1) : l2;
@@ -1922,16 +2004,21 @@ static void couette_dsmc__collide(couette_dsmc *s)
             nc = couette_dsmc__candidates(s, 0.5 * (double)n2 * (double)(n2 - 1) * K22 * gmax);
             s->ncand[2] += (uint64_t)nc;
             for (q = 0; q < nc && q < COUETTE_DSMC__LOOK; ++q) {
-                couette_dsmc__pair22(s, &l2, A + q, B + q);
-                couette_dsmc__prefetch3(X2, Y2, Z2, A[q]); couette_dsmc__prefetch3(X2, Y2, Z2, B[q]);
+                couette_dsmc__pair22(s, &l2, &ra, &rb, staged);
+                couette_dsmc__drawn(&l2, &l2, ra, rb, RA, RB, A, B, (int)q, v2, v2, staged);
             }
+            for (q = 0; staged && q < nc && q < COUETTE_DSMC__HALF; ++q) couette_dsmc__resolve(&l2, &l2, RA[q], RB[q], A, B, (int)q, v2, v2);
             for (q = 0; q < nc; ++q) {
                 const int t = (int)(q & (COUETTE_DSMC__LOOK - 1));
                 const int32_t a = A[t], b = B[t];
                 double kv[3];
                 if (q + COUETTE_DSMC__LOOK < nc) {
-                    couette_dsmc__pair22(s, &l2, A + t, B + t);
-                    couette_dsmc__prefetch3(X2, Y2, Z2, A[t]); couette_dsmc__prefetch3(X2, Y2, Z2, B[t]);
+                    couette_dsmc__pair22(s, &l2, &ra, &rb, staged);
+                    couette_dsmc__drawn(&l2, &l2, ra, rb, RA, RB, A, B, t, v2, v2, staged);
+                }
+                if (staged && q + COUETTE_DSMC__HALF < nc) {
+                    const int u = (int)((q + COUETTE_DSMC__HALF) & (COUETTE_DSMC__LOOK - 1));
+                    couette_dsmc__resolve(&l2, &l2, RA[u], RB[u], A, B, u, v2, v2);
                 }
                 if (!couette_dsmc__accept(s, X2[a] - X2[b], Y2[a] - Y2[b], Z2[a] - Z2[b], &gmax, kv)) continue;
                 couette_dsmc__kick(X2 + a, Y2 + a, Z2 + a, kv, -f22);
@@ -1945,16 +2032,21 @@ static void couette_dsmc__collide(couette_dsmc *s)
             nc = couette_dsmc__candidates(s, (double)n1 * (double)n2 * K12 * gmax);
             s->ncand[1] += (uint64_t)nc;
             for (q = 0; q < nc && q < COUETTE_DSMC__LOOK; ++q) {
-                A[q] = couette_dsmc__at(&l1, couette_dsmc__index(s, l1.n)); B[q] = couette_dsmc__at(&l2, couette_dsmc__index(s, l2.n));
-                couette_dsmc__prefetch3(X1, Y1, Z1, A[q]); couette_dsmc__prefetch3(X2, Y2, Z2, B[q]);
+                couette_dsmc__pair12(s, &l1, &l2, &ra, &rb, staged);
+                couette_dsmc__drawn(&l1, &l2, ra, rb, RA, RB, A, B, (int)q, v1, v2, staged);
             }
+            for (q = 0; staged && q < nc && q < COUETTE_DSMC__HALF; ++q) couette_dsmc__resolve(&l1, &l2, RA[q], RB[q], A, B, (int)q, v1, v2);
             for (q = 0; q < nc; ++q) {
                 const int t = (int)(q & (COUETTE_DSMC__LOOK - 1));
                 const int32_t a = A[t], b = B[t];
                 double kv[3];
                 if (q + COUETTE_DSMC__LOOK < nc) {
-                    A[t] = couette_dsmc__at(&l1, couette_dsmc__index(s, l1.n)); B[t] = couette_dsmc__at(&l2, couette_dsmc__index(s, l2.n));
-                    couette_dsmc__prefetch3(X1, Y1, Z1, A[t]); couette_dsmc__prefetch3(X2, Y2, Z2, B[t]);
+                    couette_dsmc__pair12(s, &l1, &l2, &ra, &rb, staged);
+                    couette_dsmc__drawn(&l1, &l2, ra, rb, RA, RB, A, B, t, v1, v2, staged);
+                }
+                if (staged && q + COUETTE_DSMC__HALF < nc) {
+                    const int u = (int)((q + COUETTE_DSMC__HALF) & (COUETTE_DSMC__LOOK - 1));
+                    couette_dsmc__resolve(&l1, &l2, RA[u], RB[u], A, B, u, v1, v2);
                 }
                 if (!couette_dsmc__accept(s, X1[a] - X2[b], Y1[a] - Y2[b], Z1[a] - Z2[b], &gmax, kv)) continue;
                 couette_dsmc__kick(X1 + a, Y1 + a, Z1 + a, kv, -f12);
@@ -1963,6 +2055,20 @@ static void couette_dsmc__collide(couette_dsmc *s)
             gm[(M + 1) + I] = gmax;
         }
     }
+}
+
+/* Staged where the lists outgrow the caches: on the SPARTA problem (tests/sparta/rate.c,
+   interleaved) 16-18 % faster a step at 4e6 particles, and 5-7 % slower at 4e5, where
+   the lists stay in the caches and the staging is only more work. The two are
+   functions of their own: inlined side by side into one, the unstaged one was 3-4 %
+   slower than before at 4e5 (now 1-2 %). */
+static COUETTE_DSMC__NOINLINE void couette_dsmc__collide_staged(couette_dsmc *s) { couette_dsmc__collide_cells(s, 1); }
+static COUETTE_DSMC__NOINLINE void couette_dsmc__collide_plain(couette_dsmc *s) { couette_dsmc__collide_cells(s, 0); }
+
+static void couette_dsmc__collide(couette_dsmc *s)
+{
+    if (couette_dsmc__lists_big(s)) couette_dsmc__collide_staged(s);
+    else couette_dsmc__collide_plain(s);
 }
 
 /* the scalars init derives from the configuration (a checkpoint's must equal them) */

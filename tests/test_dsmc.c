@@ -879,6 +879,43 @@ static void test_boltzmann_lists(void)
     free(ma); free(mb); free(mp);
 }
 
+/* The collisions with the list entries read ahead in two stages (the path of systems
+   whose lists outgrow the caches, >= COUETTE_DSMC__AHEAD_FROM particles) give bitwise
+   the collisions of the one-stage path, on copies of states along a run; cells with
+   fewer candidates than HALF, than LOOK and with more (dt = 0.002 to 0.05) */
+static void test_boltzmann_staged(void)
+{
+    const double dts[3] = {0.002, 0.02, 0.05};
+    int i, step, bad = 0;
+    long few = 0, many = 0;
+    g_group = "boltzmann";
+    for (i = 0; i < 3; ++i) {
+        couette_dsmc_config c;
+        couette_dsmc *a, *t1, *t2;
+        void *ma, *m1, *m2;
+        couette_dsmc_config_default(&c);
+        c.model = COUETTE_DSMC_BOLTZMANN; c.N2 = 20000; c.N1 = 3000; c.layers = 40; c.L = 4; c.U = 3; c.dt = dts[i];
+        c.t_transient = 1.0; c.t_average = 1.0; c.batches = 2; c.sample_every = 7; c.start_sheared = 1;
+        a = make(&c, &ma); t1 = make(&c, &m1); t2 = make(&c, &m2);
+        if (!a || !t1 || !t2) { CHECK(0, "init"); free(ma); free(m1); free(m2); return; }
+        for (step = 0; step < 12; ++step) {
+            const size_t nb = state_bytes(a);
+            uint64_t before;
+            couette_dsmc_advance(a, 1);
+            memcpy(t1, a, nb); memcpy(t2, a, nb);
+            before = t1->ncand[2];
+            couette_dsmc__collide_staged(t1);
+            couette_dsmc__collide_plain(t2);
+            bad += memcmp(t1, t2, nb) != 0;
+            if (t1->ncand[2] - before < (uint64_t)COUETTE_DSMC__HALF * 40) ++few;
+            if (t1->ncand[2] - before > (uint64_t)COUETTE_DSMC__LOOK * 40) ++many;
+        }
+        free(ma); free(m1); free(m2);
+    }
+    CHECK(bad == 0, "%d of 36 states collide differently in the staged and one-stage paths", bad);
+    CHECK(few > 0 && many > 0, "the cases do not span the candidates' range (%ld few, %ld many)", few, many);
+}
+
 static void test_boltzmann_collisions(void)
 {
     couette_dsmc_config c;
@@ -1300,6 +1337,7 @@ int main(int argc, char **argv)
     test_theory();
     test_boltzmann_rule();
     test_boltzmann_lists();
+    test_boltzmann_staged();
     test_boltzmann_collisions();
     test_boltzmann_haff();
     test_boltzmann_viscosity();
