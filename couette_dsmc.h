@@ -1931,6 +1931,8 @@ static COUETTE_DSMC__HOT_INLINE int32_t couette_dsmc__at(const couette_dsmc__lis
     return r < l->f ? l->L[r] : l->X[r - l->f];
 }
 
+typedef struct { double *x, *y, *z; } couette_dsmc__vel;   /* a species' velocity arrays */
+
 /* prefetches entry r of a list */
 static COUETTE_DSMC__HOT_INLINE void couette_dsmc__prefetch_at(const couette_dsmc__list *l, uint32_t r)
 {
@@ -1959,18 +1961,19 @@ static COUETTE_DSMC__HOT_INLINE void couette_dsmc__pair12(couette_dsmc *s, const
 /* a drawn pair's particles into slot t, from their list positions ra, rb (lists la,
    lb), their velocities prefetched */
 static COUETTE_DSMC__HOT_INLINE void couette_dsmc__resolve(const couette_dsmc__list *la, const couette_dsmc__list *lb, uint32_t ra,
-                                                          uint32_t rb, int32_t *A, int32_t *B, int t, double *const *va,
-                                                          double *const *vb)
+                                                          uint32_t rb, int32_t *A, int32_t *B, int t, const couette_dsmc__vel *va,
+                                                          const couette_dsmc__vel *vb)
 {
-    A[t] = couette_dsmc__at(la, ra); B[t] = couette_dsmc__at(lb, rb);
-    couette_dsmc__prefetch3(va[0], va[1], va[2], A[t]); couette_dsmc__prefetch3(vb[0], vb[1], vb[2], B[t]);
+    const int32_t a = couette_dsmc__at(la, ra), b = couette_dsmc__at(lb, rb);
+    A[t] = a; B[t] = b;
+    couette_dsmc__prefetch3(va->x, va->y, va->z, a); couette_dsmc__prefetch3(vb->x, vb->y, vb->z, b);
 }
 
 /* a pair just drawn (positions ra, rb) into slot t: staged, its positions, to be
    resolved HALF pairs later; else resolved now */
 static COUETTE_DSMC__HOT_INLINE void couette_dsmc__drawn(const couette_dsmc__list *la, const couette_dsmc__list *lb, uint32_t ra,
                                                         uint32_t rb, uint32_t *RA, uint32_t *RB, int32_t *A, int32_t *B, int t,
-                                                        double *const *va, double *const *vb, const int staged)
+                                                        const couette_dsmc__vel *va, const couette_dsmc__vel *vb, const int staged)
 {
     if (staged) { RA[t] = ra; RB[t] = rb; }
     else couette_dsmc__resolve(la, lb, ra, rb, A, B, t, va, vb);
@@ -1993,7 +1996,7 @@ static COUETTE_DSMC__HOT_INLINE void couette_dsmc__collide_cells(couette_dsmc *s
     double *Z1 = COUETTE_DSMC__PTR(s, s->off_p[1][3], double);
     const int32_t *sp2 = COUETTE_DSMC__CPTR(s, s->off_idx[2], int32_t) + couette_dsmc__spill_at(s, 2);
     const int32_t *sp1 = COUETTE_DSMC__CPTR(s, s->off_idx[1], int32_t) + couette_dsmc__spill_at(s, 1);
-    double *const v2[3] = {X2, Y2, Z2}, *const v1[3] = {X1, Y1, Z1};
+    const couette_dsmc__vel w2 = {X2, Y2, Z2}, w1 = {X1, Y1, Z1}, *v2 = &w2, *v1 = &w1;
     uint32_t RA[COUETTE_DSMC__LOOK], RB[COUETTE_DSMC__LOOK], ra, rb;
     int32_t A[COUETTE_DSMC__LOOK], B[COUETTE_DSMC__LOOK];
     for (I = 0; I < M; ++I) {                       /* cell I's lists */
@@ -2057,11 +2060,14 @@ static COUETTE_DSMC__HOT_INLINE void couette_dsmc__collide_cells(couette_dsmc *s
     }
 }
 
-/* Staged where the lists outgrow the caches: on the SPARTA problem (tests/sparta/rate.c,
-   interleaved) 16-18 % faster a step at 4e6 particles, and 5-7 % slower at 4e5, where
-   the lists stay in the caches and the staging is only more work. The two are
-   functions of their own: inlined side by side into one, the unstaged one was 3-4 %
-   slower than before at 4e5 (now 1-2 %). */
+/* Staged where the lists outgrow the caches: a step of the SPARTA problem
+   (tests/sparta/rate.c, interleaved) 1.71-1.75e8 -> 2.30e8 particle-steps/s at 4e6
+   particles with the filing's prefetch, and 3-7 % slower at 4e5 (and on the bench's
+   Fig. 11 system), where the lists stay in the caches and the staging is only more
+   work. The two are functions of their own: inlined side by side into one, the
+   one-stage path was 3-8 % slower than before at 4e5 (now the same). (The velocity
+   arrays go to the loops as a struct: as an array of pointers gcc -O3 reloaded them,
+   9 % slower at 4e5.) */
 static COUETTE_DSMC__NOINLINE void couette_dsmc__collide_staged(couette_dsmc *s) { couette_dsmc__collide_cells(s, 1); }
 static COUETTE_DSMC__NOINLINE void couette_dsmc__collide_plain(couette_dsmc *s) { couette_dsmc__collide_cells(s, 0); }
 
