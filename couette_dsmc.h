@@ -1939,44 +1939,63 @@ static COUETTE_DSMC__HOT_INLINE void couette_dsmc__prefetch_at(const couette_dsm
     COUETTE_DSMC__PREFETCH(r < l->f ? l->L + r : l->X + (r - l->f));
 }
 
-/* a gas-gas candidate pair of a cell's list (n >= 2 entries): two distinct entries'
-   positions, their lines prefetched if `ahead` */
-static COUETTE_DSMC__HOT_INLINE void couette_dsmc__pair22(couette_dsmc *s, const couette_dsmc__list *l, uint32_t *a, uint32_t *b,
-                                                         const int ahead)
+/* The candidate pairs in flight, LOOK of them: pair q in slot q mod LOOK, its list
+   positions (RA, RB: staged only) and its particles (A, B), of lists la and lb (the
+   same list for gas-gas) with velocity arrays va and vb */
+typedef struct {
+    couette_dsmc__list la, lb;
+    couette_dsmc__vel va, vb;
+    uint32_t RA[COUETTE_DSMC__LOOK], RB[COUETTE_DSMC__LOOK];
+    int32_t A[COUETTE_DSMC__LOOK], B[COUETTE_DSMC__LOOK];
+} couette_dsmc__pipe;
+
+/* slot t's particles from their list positions ra, rb, their velocities prefetched */
+static COUETTE_DSMC__HOT_INLINE void couette_dsmc__resolve(couette_dsmc__pipe *p, int t, uint32_t ra, uint32_t rb)
 {
-    const uint32_t r1 = couette_dsmc__index(s, l->n), r2 = couette_dsmc__index(s, l->n - 1);
-    *a = r1; *b = r2 + (r2 >= r1);
-    if (ahead) { couette_dsmc__prefetch_at(l, *a); couette_dsmc__prefetch_at(l, *b); }
+    const int32_t a = couette_dsmc__at(&p->la, ra), b = couette_dsmc__at(&p->lb, rb);
+    p->A[t] = a; p->B[t] = b;
+    couette_dsmc__prefetch3(p->va.x, p->va.y, p->va.z, a); couette_dsmc__prefetch3(p->vb.x, p->vb.y, p->vb.z, b);
 }
 
-/* an impurity-gas candidate pair: an entry of the impurity's list l1 and one of the
-   gas's l2, positions, their lines prefetched if `ahead` */
-static COUETTE_DSMC__HOT_INLINE void couette_dsmc__pair12(couette_dsmc *s, const couette_dsmc__list *l1, const couette_dsmc__list *l2,
-                                                         uint32_t *a, uint32_t *b, const int ahead)
-{
-    *a = couette_dsmc__index(s, l1->n); *b = couette_dsmc__index(s, l2->n);
-    if (ahead) { couette_dsmc__prefetch_at(l1, *a); couette_dsmc__prefetch_at(l2, *b); }
-}
-
-/* a drawn pair's particles into slot t, from their list positions ra, rb (lists la,
-   lb), their velocities prefetched */
-static COUETTE_DSMC__HOT_INLINE void couette_dsmc__resolve(const couette_dsmc__list *la, const couette_dsmc__list *lb, uint32_t ra,
-                                                          uint32_t rb, int32_t *A, int32_t *B, int t, const couette_dsmc__vel *va,
-                                                          const couette_dsmc__vel *vb)
-{
-    const int32_t a = couette_dsmc__at(la, ra), b = couette_dsmc__at(lb, rb);
-    A[t] = a; B[t] = b;
-    couette_dsmc__prefetch3(va->x, va->y, va->z, a); couette_dsmc__prefetch3(vb->x, vb->y, vb->z, b);
-}
-
-/* a pair just drawn (positions ra, rb) into slot t: staged, its positions, to be
+/* pair q drawn (gas-gas, gg: two distinct entries of the list, n >= 2; else one entry
+   of each list) into its slot: staged, its positions, their lines prefetched, to be
    resolved HALF pairs later; else resolved now */
-static COUETTE_DSMC__HOT_INLINE void couette_dsmc__drawn(const couette_dsmc__list *la, const couette_dsmc__list *lb, uint32_t ra,
-                                                        uint32_t rb, uint32_t *RA, uint32_t *RB, int32_t *A, int32_t *B, int t,
-                                                        const couette_dsmc__vel *va, const couette_dsmc__vel *vb, const int staged)
+static COUETTE_DSMC__HOT_INLINE void couette_dsmc__draw(couette_dsmc *s, couette_dsmc__pipe *p, long q, const int gg, const int staged)
 {
-    if (staged) { RA[t] = ra; RB[t] = rb; }
-    else couette_dsmc__resolve(la, lb, ra, rb, A, B, t, va, vb);
+    const int t = (int)(q & (COUETTE_DSMC__LOOK - 1));
+    uint32_t ra, rb;
+    if (gg) {
+        const uint32_t r1 = couette_dsmc__index(s, p->la.n), r2 = couette_dsmc__index(s, p->la.n - 1);
+        ra = r1; rb = r2 + (r2 >= r1);
+    } else {
+        ra = couette_dsmc__index(s, p->la.n);
+        rb = couette_dsmc__index(s, p->lb.n);
+    }
+    if (staged) {
+        p->RA[t] = ra; p->RB[t] = rb;
+        couette_dsmc__prefetch_at(&p->la, ra); couette_dsmc__prefetch_at(&p->lb, rb);
+    } else couette_dsmc__resolve(p, t, ra, rb);
+}
+
+/* a cell's first nc pairs: the first LOOK drawn, and (staged) the first HALF resolved */
+static COUETTE_DSMC__HOT_INLINE void couette_dsmc__pipe_fill(couette_dsmc *s, couette_dsmc__pipe *p, long nc, const int gg,
+                                                            const int staged)
+{
+    long q;
+    for (q = 0; q < nc && q < COUETTE_DSMC__LOOK; ++q) couette_dsmc__draw(s, p, q, gg, staged);
+    for (q = 0; staged && q < nc && q < COUETTE_DSMC__HALF; ++q) couette_dsmc__resolve(p, (int)q, p->RA[q], p->RB[q]);
+}
+
+/* as pair q collides (its particles read from its slot): pair q + LOOK drawn into
+   that slot and (staged) pair q + HALF resolved */
+static COUETTE_DSMC__HOT_INLINE void couette_dsmc__pipe_step(couette_dsmc *s, couette_dsmc__pipe *p, long q, long nc, const int gg,
+                                                            const int staged)
+{
+    if (q + COUETTE_DSMC__LOOK < nc) couette_dsmc__draw(s, p, q + COUETTE_DSMC__LOOK, gg, staged);
+    if (staged && q + COUETTE_DSMC__HALF < nc) {
+        const int u = (int)((q + COUETTE_DSMC__HALF) & (COUETTE_DSMC__LOOK - 1));
+        couette_dsmc__resolve(p, u, p->RA[u], p->RB[u]);
+    }
 }
 
 /* The collisions of every cell; `staged`: a pair's list entries read HALF pairs
@@ -1996,9 +2015,8 @@ static COUETTE_DSMC__HOT_INLINE void couette_dsmc__collide_cells(couette_dsmc *s
     double *Z1 = COUETTE_DSMC__PTR(s, s->off_p[1][3], double);
     const int32_t *sp2 = COUETTE_DSMC__CPTR(s, s->off_idx[2], int32_t) + couette_dsmc__spill_at(s, 2);
     const int32_t *sp1 = COUETTE_DSMC__CPTR(s, s->off_idx[1], int32_t) + couette_dsmc__spill_at(s, 1);
-    const couette_dsmc__vel w2 = {X2, Y2, Z2}, w1 = {X1, Y1, Z1}, *v2 = &w2, *v1 = &w1;
-    uint32_t RA[COUETTE_DSMC__LOOK], RB[COUETTE_DSMC__LOOK], ra, rb;
-    int32_t A[COUETTE_DSMC__LOOK], B[COUETTE_DSMC__LOOK];
+    const couette_dsmc__vel w2 = {X2, Y2, Z2}, w1 = {X1, Y1, Z1};
+    couette_dsmc__pipe P;
     for (I = 0; I < M; ++I) {                       /* cell I's lists */
         const couette_dsmc__list l2 = couette_dsmc__list_of(s, 2, I, sp2), l1 = c->N1 ? couette_dsmc__list_of(s, 1, I, sp1) : l2;
         long n2 = l2.n, n1 = c->N1 ? l1.n : 0, nc, q;
@@ -2006,23 +2024,13 @@ static COUETTE_DSMC__HOT_INLINE void couette_dsmc__collide_cells(couette_dsmc *s
             double gmax = gm[I];
             nc = couette_dsmc__candidates(s, 0.5 * (double)n2 * (double)(n2 - 1) * K22 * gmax);
             s->ncand[2] += (uint64_t)nc;
-            for (q = 0; q < nc && q < COUETTE_DSMC__LOOK; ++q) {
-                couette_dsmc__pair22(s, &l2, &ra, &rb, staged);
-                couette_dsmc__drawn(&l2, &l2, ra, rb, RA, RB, A, B, (int)q, v2, v2, staged);
-            }
-            for (q = 0; staged && q < nc && q < COUETTE_DSMC__HALF; ++q) couette_dsmc__resolve(&l2, &l2, RA[q], RB[q], A, B, (int)q, v2, v2);
+            P.la = P.lb = l2; P.va = P.vb = w2;
+            couette_dsmc__pipe_fill(s, &P, nc, 1, staged);
             for (q = 0; q < nc; ++q) {
                 const int t = (int)(q & (COUETTE_DSMC__LOOK - 1));
-                const int32_t a = A[t], b = B[t];
+                const int32_t a = P.A[t], b = P.B[t];
                 double kv[3];
-                if (q + COUETTE_DSMC__LOOK < nc) {
-                    couette_dsmc__pair22(s, &l2, &ra, &rb, staged);
-                    couette_dsmc__drawn(&l2, &l2, ra, rb, RA, RB, A, B, t, v2, v2, staged);
-                }
-                if (staged && q + COUETTE_DSMC__HALF < nc) {
-                    const int u = (int)((q + COUETTE_DSMC__HALF) & (COUETTE_DSMC__LOOK - 1));
-                    couette_dsmc__resolve(&l2, &l2, RA[u], RB[u], A, B, u, v2, v2);
-                }
+                couette_dsmc__pipe_step(s, &P, q, nc, 1, staged);
                 if (!couette_dsmc__accept(s, X2[a] - X2[b], Y2[a] - Y2[b], Z2[a] - Z2[b], &gmax, kv)) continue;
                 couette_dsmc__kick(X2 + a, Y2 + a, Z2 + a, kv, -f22);
                 couette_dsmc__kick(X2 + b, Y2 + b, Z2 + b, kv, f22);
@@ -2034,23 +2042,13 @@ static COUETTE_DSMC__HOT_INLINE void couette_dsmc__collide_cells(couette_dsmc *s
             double gmax = gm[(M + 1) + I];
             nc = couette_dsmc__candidates(s, (double)n1 * (double)n2 * K12 * gmax);
             s->ncand[1] += (uint64_t)nc;
-            for (q = 0; q < nc && q < COUETTE_DSMC__LOOK; ++q) {
-                couette_dsmc__pair12(s, &l1, &l2, &ra, &rb, staged);
-                couette_dsmc__drawn(&l1, &l2, ra, rb, RA, RB, A, B, (int)q, v1, v2, staged);
-            }
-            for (q = 0; staged && q < nc && q < COUETTE_DSMC__HALF; ++q) couette_dsmc__resolve(&l1, &l2, RA[q], RB[q], A, B, (int)q, v1, v2);
+            P.la = l1; P.lb = l2; P.va = w1; P.vb = w2;
+            couette_dsmc__pipe_fill(s, &P, nc, 0, staged);
             for (q = 0; q < nc; ++q) {
                 const int t = (int)(q & (COUETTE_DSMC__LOOK - 1));
-                const int32_t a = A[t], b = B[t];
+                const int32_t a = P.A[t], b = P.B[t];
                 double kv[3];
-                if (q + COUETTE_DSMC__LOOK < nc) {
-                    couette_dsmc__pair12(s, &l1, &l2, &ra, &rb, staged);
-                    couette_dsmc__drawn(&l1, &l2, ra, rb, RA, RB, A, B, t, v1, v2, staged);
-                }
-                if (staged && q + COUETTE_DSMC__HALF < nc) {
-                    const int u = (int)((q + COUETTE_DSMC__HALF) & (COUETTE_DSMC__LOOK - 1));
-                    couette_dsmc__resolve(&l1, &l2, RA[u], RB[u], A, B, u, v1, v2);
-                }
+                couette_dsmc__pipe_step(s, &P, q, nc, 0, staged);
                 if (!couette_dsmc__accept(s, X1[a] - X2[b], Y1[a] - Y2[b], Z1[a] - Z2[b], &gmax, kv)) continue;
                 couette_dsmc__kick(X1 + a, Y1 + a, Z1 + a, kv, -f12);
                 s->ncoll[1]++;
@@ -2065,9 +2063,9 @@ static COUETTE_DSMC__HOT_INLINE void couette_dsmc__collide_cells(couette_dsmc *s
    particles with the filing's prefetch, and 3-7 % slower at 4e5 (and on the bench's
    Fig. 11 system), where the lists stay in the caches and the staging is only more
    work. The two are functions of their own: inlined side by side into one, the
-   one-stage path was 3-8 % slower than before at 4e5 (now the same). (The velocity
-   arrays go to the loops as a struct: as an array of pointers gcc -O3 reloaded them,
-   9 % slower at 4e5.) */
+   one-stage path was 3-8 % slower than before at 4e5 (now the same). (The pipeline
+   holds its lists and velocity arrays by value: through pointers gcc reloaded them
+   after each store to a slot, 3-9 % slower at 4e5.) */
 static COUETTE_DSMC__NOINLINE void couette_dsmc__collide_staged(couette_dsmc *s) { couette_dsmc__collide_cells(s, 1); }
 static COUETTE_DSMC__NOINLINE void couette_dsmc__collide_plain(couette_dsmc *s) { couette_dsmc__collide_cells(s, 0); }
 
