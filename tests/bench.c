@@ -1,6 +1,6 @@
 /* make bench: throughput of couette.h and of the couette_dsmc.h stepper.
    Times are the best of several repetitions (CLOCK_MONOTONIC), one core. */
-#define _POSIX_C_SOURCE 199309L
+#define _POSIX_C_SOURCE 200112L   /* posix_memalign */
 #define COUETTE_IMPLEMENTATION
 #include "../couette.h"
 #define COUETTE_DSMC_IMPLEMENTATION
@@ -66,9 +66,17 @@ static void bench_dsmc(double *acc)
         couette_dsmc_advance(sim, 50);                        /* leave the initial state */
         BEST_OF(5, 1, { couette_dsmc_advance(sim, steps); }, t);
         t /= (double)steps * N;
-        /* the streaming loop over arrays of the same size */
-        y = malloc(sizeof(double) * N); vx = malloc(sizeof(double) * N);
-        vy = malloc(sizeof(double) * N); vz = malloc(sizeof(double) * N);
+        /* the streaming loop over arrays of the same size and alignment: the stepper's
+           start on 64-byte boundaries, and from malloc's 16-byte alignment the loop's
+           64-byte accesses split cache lines (measured here: 0.65-0.75 against
+           0.35-0.44 ns at 4e5, 1.43-1.82 against 1.16 at 4e6) */
+        {
+            void *a[4] = {0, 0, 0, 0};
+            int q, bad = 0;
+            for (q = 0; q < 4; ++q) bad |= posix_memalign(&a[q], 64, sizeof(double) * N) != 0;
+            y = a[0]; vx = a[1]; vy = a[2]; vz = a[3];
+            if (bad) { free(y); free(vx); free(vy); free(vz); free(mem); return; }
+        }
         for (k = 0; k < N; ++k) { y[k] = 0; vx[k] = vy[k] = vz[k] = 1e-3 * (k % 7); }
         BEST_OF(5, 1, {
             long st;
