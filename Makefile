@@ -18,7 +18,7 @@ HDR     := couette.h
 DHDR    := couette_dsmc.h
 TESTHDR := tests/reference_data.h tests/ns_data.h tests/check.h
 
-.PHONY: all test mpi bench bench-versions demo figures accuracy tables reference clean
+.PHONY: all test mpi bench bench-sorted bench-versions demo figures accuracy tables reference clean
 
 all: $(B)/coefficients $(B)/couette-sim
 
@@ -145,6 +145,11 @@ $(B)/bench: tests/bench.c tests/bench_baseline.h tests/bench_clock.h $(HDR) $(DH
 	$(CC) -O3 $(NATIVE) -std=c99 -Wall -Wextra -o $@ $< $(LDLIBS)
 bench: $(B)/bench
 	@$(B)/bench
+# a lower bound of the layer-sorted design of the kinetic step (AVX-512F builds; README)
+$(B)/bench_sorted: tests/bench_sorted.c tests/bench_clock.h $(HDR) $(DHDR) | $(B)
+	$(CC) -O3 $(NATIVE) -std=c99 -Wall -Wextra -I. -o $@ $< $(LDLIBS)
+bench-sorted: $(B)/bench_sorted
+	@$(B)/bench_sorted $(N)
 # the kinetic stepper against another commit's (REV, default the first-order stepper)
 bench-versions:
 	@CC="$(CC)" NATIVE="$(NATIVE)" sh tests/bench_versions.sh $(REV)
