@@ -1168,7 +1168,7 @@ typedef struct {                     /* what the particle loop carries */
     double *Y, *VX, *VY, *VZ;
     double h, inv_dy, dt, hdt;       /* hdt = dt/2 */
     uint64_t hz, E;                  /* relaxation clock: hazard sum, threshold (fixed point) */
-    long nrelax;
+    long n, nrelax;                  /* the species' particles, relaxations so far */
     int sp;
     int wb, wn[2];                   /* sampled at a wall: block parity, counts, */
     long wk[2][COUETTE_DSMC__BLOCK]; /* and particle indices, in order */
@@ -1217,6 +1217,23 @@ static COUETTE_DSMC__HOT_INLINE void couette_dsmc__move_one(couette_dsmc__pass_c
         double *q = COUETTE_DSMC__PTR(P->s, P->s->off_debt[P->sp], double) + COUETTE_DSMC__DEBT * (J < P->s->cfg.layers ? J : P->s->cfg.layers - 1);
         q[0] += dq[0]; q[1] += dq[1]; q[2] += dq[2]; q[3] += dq[3];
     }
+}
+
+/* The moves prefetch, for writing, the four arrays' lines MOVE_AHEAD particles on
+   (8 KB an array; the last MOVE_AHEAD particles prefetch their own lines): the
+   hardware's prefetchers follow the eight streams (four read, four written) but not
+   far enough ahead for the moves. Measured on the Fig. 3 system (tests/bench_kinetic.c,
+   AVX-512 moves, interleaved, 2026-12-19, five rounds): 3.17-3.25 against 3.95-4.36 ns
+   a particle-step at 4e6, 2.74-3.00 against 3.32-3.49 at 4e5; 512 and 1536 particles on
+   gave the same within 3 %. One prefetch a line (8 particles); the results are those
+   without it. */
+#define COUETTE_DSMC__MOVE_AHEAD 1024
+static COUETTE_DSMC__HOT_INLINE void couette_dsmc__move_prefetch(const double *Y, const double *VX, const double *VY,
+                                                                  const double *VZ, long k, long n)
+{
+    const long a = k < n - COUETTE_DSMC__MOVE_AHEAD ? k + COUETTE_DSMC__MOVE_AHEAD : k;
+    COUETTE_DSMC__PREFETCHW(Y + a); COUETTE_DSMC__PREFETCHW(VX + a);
+    COUETTE_DSMC__PREFETCHW(VY + a); COUETTE_DSMC__PREFETCHW(VZ + a);
 }
 
 #if COUETTE_DSMC__SSE2
@@ -1278,6 +1295,7 @@ static long couette_dsmc__move_wide(couette_dsmc__pass_ctx *P, long k, long e)
     const couette_dsmc__lay *const F = P->F;
     double *const Y = P->Y, *const VX = P->VX, *const VY = P->VY, *const VZ = P->VZ;
     const uint64_t E = P->E;
+    const long n = P->n;
     uint64_t hz0 = P->hz;
     const couette_dsmc__lay *L[W];
     int32_t J[W];
@@ -1289,6 +1307,7 @@ static long couette_dsmc__move_wide(couette_dsmc__pass_ctx *P, long k, long e)
         const __m512d y = _mm512_loadu_pd(Y + k);
         __m512d r[4], t[4], f, gx, gy, gz, x, v, w, yn;
         uint64_t hz;
+        couette_dsmc__move_prefetch(Y, VX, VY, VZ, k, n);
         _mm256_storeu_si256((__m256i *)(void *)J, _mm512_cvttpd_epi32(_mm512_mul_pd(_mm512_add_pd(y, H), INV)));
         if ((hz = couette_dsmc__group_layers(F, J, W, hz0, L)) > E) break;
         for (i = 0; i < 4; ++i)                      /* particles i | i + 4: (f gx gy gz | f gx gy gz) */
@@ -1313,6 +1332,7 @@ static long couette_dsmc__move_wide(couette_dsmc__pass_ctx *P, long k, long e)
         const __m256d y = _mm256_loadu_pd(Y + k);
         __m256d r[4], t[4], f, gx, gy, gz, x, v, w, yn;
         uint64_t hz;
+        if (!(k & 7)) couette_dsmc__move_prefetch(Y, VX, VY, VZ, k, n);
         _mm_storeu_si128((__m128i *)(void *)J, _mm256_cvttpd_epi32(_mm256_mul_pd(_mm256_add_pd(y, H), INV)));
         if ((hz = couette_dsmc__group_layers(F, J, W, hz0, L)) > E) break;
         for (i = 0; i < 4; ++i) r[i] = _mm256_loadu_pd(&L[i]->f);                       /* (f gx gy gz) of particle i */
@@ -1430,6 +1450,7 @@ static COUETTE_DSMC__HOT_INLINE void couette_dsmc__ctx(couette_dsmc *s, int sp, 
     P->VY = COUETTE_DSMC__PTR(s, s->off_p[sp][2], double);
     P->VZ = COUETTE_DSMC__PTR(s, s->off_p[sp][3], double);
     P->h = 0.5 * s->cfg.L; P->inv_dy = 1.0 / s->dy; P->dt = s->cfg.dt; P->hdt = 0.5 * s->cfg.dt;
+    P->n = sp == 1 ? s->cfg.N1 : s->cfg.N2;
     P->samp = 0; P->wb = 0; P->wn[0] = P->wn[1] = 0;
 #if COUETTE_DSMC__SSE2
     P->H2 = _mm_set1_pd(P->h); P->INV2 = _mm_set1_pd(P->inv_dy); P->DT2 = _mm_set1_pd(P->dt); P->SIGN2 = _mm_set1_pd(-0.0);
@@ -1549,13 +1570,18 @@ static COUETTE_DSMC__HOT_INLINE void couette_dsmc__pass_body(couette_dsmc *s, in
         }
 #endif
 #if COUETTE_DSMC__SSE2
-        for (; k + 1 < e; k += 2)
+        for (; k + 1 < e; k += 2) {   /* (after the wide moves: the block's last few) */
+            if (!(k & 7)) couette_dsmc__move_prefetch(P.Y, P.VX, P.VY, P.VZ, k, n);
             if (!couette_dsmc__move_two(&P, k)) {
                 couette_dsmc__move_one(&P, k, sampling);
                 couette_dsmc__move_one(&P, k + 1, sampling);
             }
+        }
 #endif
-        for (; k < e; ++k) couette_dsmc__move_one(&P, k, sampling);
+        for (; k < e; ++k) {
+            if (!(k & 7)) couette_dsmc__move_prefetch(P.Y, P.VX, P.VY, P.VZ, k, n);
+            couette_dsmc__move_one(&P, k, sampling);
+        }
         if (b > 0) couette_dsmc__tally(&P, b - COUETTE_DSMC__BLOCK, b, sampling);
     }
     if (n > 0) couette_dsmc__tally(&P, (n - 1) / COUETTE_DSMC__BLOCK * COUETTE_DSMC__BLOCK, n, sampling);
