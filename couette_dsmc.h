@@ -1735,6 +1735,17 @@ static COUETTE_DSMC__HOT_INLINE long couette_dsmc__file(int32_t *idx, const int3
    entries in the room, start[I] .. end[I], then its spills, spill start[I] ..
    [I + 1] in the buffer. Returns 1 if the spills outran the buffer (the lists are to
    be made anew, by the counting sort), else 0. */
+/* the flight's prefetch of y (written) and v_y, MOVE_AHEAD particles on, as the
+   kinetic moves do (measured on the SPARTA problem, tests/sparta/rate.c, interleaved,
+   2026-12-19: 9-12 % faster at 4e5, where the flight streams its two arrays from the
+   last-level cache; the same within noise at 4e6, where the filing and the collisions
+   wait on memory) */
+static COUETTE_DSMC__HOT_INLINE void couette_dsmc__flight_prefetch(const couette_dsmc__fly_ctx *F, long k, long n)
+{
+    const long a = k < n - COUETTE_DSMC__MOVE_AHEAD ? k + COUETTE_DSMC__MOVE_AHEAD : k;
+    COUETTE_DSMC__PREFETCHW(F->Y + a); COUETTE_DSMC__PREFETCH(F->VY + a);
+}
+
 static int couette_dsmc__flight(couette_dsmc *s, int sp)
 {
     const long n = sp == 1 ? s->cfg.N1 : s->cfg.N2, room = couette_dsmc__slack(n, s->cfg.layers);
@@ -1762,6 +1773,7 @@ static int couette_dsmc__flight(couette_dsmc *s, int sp)
             for (; i + 1 < e; i += 2) {
                 const long k = b + i;
                 const __m128d yn = _mm_add_pd(_mm_loadu_pd(F.Y + k), _mm_mul_pd(_mm_loadu_pd(F.VY + k), DT));
+                if (!(k & 7)) couette_dsmc__flight_prefetch(&F, k, n);
                 __m128i c, gt;
                 if (_mm_movemask_pd(_mm_cmpgt_pd(_mm_andnot_pd(SIGN, yn), H))) {
                     J[i] = couette_dsmc__fly_one(s, sp, &F, k);
@@ -1776,7 +1788,10 @@ static int couette_dsmc__flight(couette_dsmc *s, int sp)
             }
         }
 #endif
-        for (; i < e; ++i) J[i] = couette_dsmc__fly_one(s, sp, &F, b + i);
+        for (; i < e; ++i) {
+            if (!((b + i) & 7)) couette_dsmc__flight_prefetch(&F, b + i, n);
+            J[i] = couette_dsmc__fly_one(s, sp, &F, b + i);
+        }
         if (big) ns = couette_dsmc__file(idx, start, end, sps, spill, cap, ns, J, b, e, 1);
         else ns = couette_dsmc__file(idx, start, end, sps, spill, cap, ns, J, b, e, 0);
     }
