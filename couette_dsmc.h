@@ -1228,10 +1228,15 @@ static COUETTE_DSMC__HOT_INLINE void couette_dsmc__move_one(couette_dsmc__pass_c
    gave the same within 3 %. One prefetch a line (8 particles); the results are those
    without it. */
 #define COUETTE_DSMC__MOVE_AHEAD 1024
+/* the particle whose lines particle k's move prefetches (of n: within the arrays) */
+static COUETTE_DSMC__HOT_INLINE long couette_dsmc__ahead(long k, long n)
+{
+    return k < n - COUETTE_DSMC__MOVE_AHEAD ? k + COUETTE_DSMC__MOVE_AHEAD : k;
+}
 static COUETTE_DSMC__HOT_INLINE void couette_dsmc__move_prefetch(const double *Y, const double *VX, const double *VY,
                                                                   const double *VZ, long k, long n)
 {
-    const long a = k < n - COUETTE_DSMC__MOVE_AHEAD ? k + COUETTE_DSMC__MOVE_AHEAD : k;
+    const long a = couette_dsmc__ahead(k, n);
     COUETTE_DSMC__PREFETCHW(Y + a); COUETTE_DSMC__PREFETCHW(VX + a);
     COUETTE_DSMC__PREFETCHW(VY + a); COUETTE_DSMC__PREFETCHW(VZ + a);
 }
@@ -1570,7 +1575,7 @@ static COUETTE_DSMC__HOT_INLINE void couette_dsmc__pass_body(couette_dsmc *s, in
         }
 #endif
 #if COUETTE_DSMC__SSE2
-        for (; k + 1 < e; k += 2) {   /* (after the wide moves: the block's last few) */
+        for (; k + 1 < e; k += 2) {   /* (in wide builds only the block's last few) */
             if (!(k & 7)) couette_dsmc__move_prefetch(P.Y, P.VX, P.VY, P.VZ, k, n);
             if (!couette_dsmc__move_two(&P, k)) {
                 couette_dsmc__move_one(&P, k, sampling);
@@ -1687,6 +1692,17 @@ static COUETTE_DSMC__HOT_INLINE int32_t couette_dsmc__fly_one(couette_dsmc *s, i
     return couette_dsmc__cell_of(yn, h, F->inv_dy, F->M);
 }
 
+/* the flight's prefetch of y (written) and v_y, MOVE_AHEAD particles on, as the
+   kinetic moves do (measured on the SPARTA problem, tests/sparta/rate.c, interleaved,
+   2026-12-19: 9-12 % faster at 4e5, where the flight streams its two arrays from the
+   last-level cache; the same within noise at 4e6, where the filing and the collisions
+   wait on memory) */
+static COUETTE_DSMC__HOT_INLINE void couette_dsmc__flight_prefetch(const couette_dsmc__fly_ctx *F, long k, long n)
+{
+    const long a = couette_dsmc__ahead(k, n);
+    COUETTE_DSMC__PREFETCHW(F->Y + a); COUETTE_DSMC__PREFETCH(F->VY + a);
+}
+
 /* The filing of a block's particles b .. b + e - 1 (cells J) into their cells' lists
    or, where a cell's room is full, the spill buffer (ns spills so far; returns the new
    count). With `ahead`, each filing also prefetches, for writing, the line 32 entries
@@ -1735,17 +1751,6 @@ static COUETTE_DSMC__HOT_INLINE long couette_dsmc__file(int32_t *idx, const int3
    entries in the room, start[I] .. end[I], then its spills, spill start[I] ..
    [I + 1] in the buffer. Returns 1 if the spills outran the buffer (the lists are to
    be made anew, by the counting sort), else 0. */
-/* the flight's prefetch of y (written) and v_y, MOVE_AHEAD particles on, as the
-   kinetic moves do (measured on the SPARTA problem, tests/sparta/rate.c, interleaved,
-   2026-12-19: 9-12 % faster at 4e5, where the flight streams its two arrays from the
-   last-level cache; the same within noise at 4e6, where the filing and the collisions
-   wait on memory) */
-static COUETTE_DSMC__HOT_INLINE void couette_dsmc__flight_prefetch(const couette_dsmc__fly_ctx *F, long k, long n)
-{
-    const long a = k < n - COUETTE_DSMC__MOVE_AHEAD ? k + COUETTE_DSMC__MOVE_AHEAD : k;
-    COUETTE_DSMC__PREFETCHW(F->Y + a); COUETTE_DSMC__PREFETCH(F->VY + a);
-}
-
 static int couette_dsmc__flight(couette_dsmc *s, int sp)
 {
     const long n = sp == 1 ? s->cfg.N1 : s->cfg.N2, room = couette_dsmc__slack(n, s->cfg.layers);
@@ -1773,8 +1778,8 @@ static int couette_dsmc__flight(couette_dsmc *s, int sp)
             for (; i + 1 < e; i += 2) {
                 const long k = b + i;
                 const __m128d yn = _mm_add_pd(_mm_loadu_pd(F.Y + k), _mm_mul_pd(_mm_loadu_pd(F.VY + k), DT));
-                if (!(k & 7)) couette_dsmc__flight_prefetch(&F, k, n);
                 __m128i c, gt;
+                if (!(k & 7)) couette_dsmc__flight_prefetch(&F, k, n);
                 if (_mm_movemask_pd(_mm_cmpgt_pd(_mm_andnot_pd(SIGN, yn), H))) {
                     J[i] = couette_dsmc__fly_one(s, sp, &F, k);
                     J[i + 1] = couette_dsmc__fly_one(s, sp, &F, k + 1);
