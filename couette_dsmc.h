@@ -1272,28 +1272,19 @@ static COUETTE_DSMC__HOT_INLINE int couette_dsmc__move_two(couette_dsmc__pass_ct
 #endif
 
 #if COUETTE_DSMC__WIDE
-/* the layers of a group's W particles (J their layer indices) into L, and the
-   clock's sum after their hazards, particle after particle as the scalar path adds
-   them */
-static COUETTE_DSMC__HOT_INLINE uint64_t couette_dsmc__group_layers(const couette_dsmc__lay *F, const int32_t *J, int W,
-                                                                    uint64_t hz, const couette_dsmc__lay **L)
-{
-    int i;
-    for (i = 0; i < W; ++i) {                        /* y in [-h, h]: J in [0, M] */
-        L[i] = F + (uint32_t)J[i];
-        hz += L[i]->lam;
-    }
-    return hz;
-}
-
 /* Particles from k on, W at a time (W = 8 AVX-512 or 4 AVX2 lanes), up to e or the
    first group in which one relaxes or meets a wall (left unchanged: the caller takes
    the scalar path for it); returns where it stopped. The layer fields are read as
    rows, (f, gx, gy, gz) one 32-byte load a particle, and transposed into lanes (a
    gather of each field was slower: 6.4 against 4.5 ns a particle-step on Zen 5, where
-   gathers are microcoded loads); the clock's hazards are summed one particle after
-   the other in integers, as the scalar path does (the sums only grow, so the last
-   one decides), then the scalar path's drag and flight lane by lane. */
+   gathers are microcoded loads); the clock's hazards are summed in integers as each
+   row is read (J in [0, M]: y in [-h, h]). The scalar path adds them one particle
+   after the other, but integer sums do not depend on the order, and they only grow,
+   so the group's last sum decides. (Summed as the rows are read, no layer pointers
+   live until the test: gcc 12 had spilled them to vector registers; tests/
+   bench_kinetic.c, five rounds interleaved, 2026-12-19, best 2.59 against 2.64 ns a
+   particle-step at 4e5, 2.97 against 3.03 at 4e6: within the noise, but fewer
+   instructions.) Then the scalar path's drag and flight lane by lane. */
 static long couette_dsmc__move_wide(couette_dsmc__pass_ctx *P, long k, long e)
 {
     enum { W = COUETTE_DSMC__WIDE };
@@ -1302,7 +1293,6 @@ static long couette_dsmc__move_wide(couette_dsmc__pass_ctx *P, long k, long e)
     const uint64_t E = P->E;
     const long n = P->n;
     uint64_t hz0 = P->hz;
-    const couette_dsmc__lay *L[W];
     int32_t J[W];
     int i;
 #if COUETTE_DSMC__WIDE == 8
@@ -1314,9 +1304,13 @@ static long couette_dsmc__move_wide(couette_dsmc__pass_ctx *P, long k, long e)
         uint64_t hz;
         couette_dsmc__move_prefetch(Y, VX, VY, VZ, k, n);
         _mm256_storeu_si256((__m256i *)(void *)J, _mm512_cvttpd_epi32(_mm512_mul_pd(_mm512_add_pd(y, H), INV)));
-        if ((hz = couette_dsmc__group_layers(F, J, W, hz0, L)) > E) break;
-        for (i = 0; i < 4; ++i)                      /* particles i | i + 4: (f gx gy gz | f gx gy gz) */
-            r[i] = _mm512_insertf64x4(_mm512_castpd256_pd512(_mm256_loadu_pd(&L[i]->f)), _mm256_loadu_pd(&L[i + 4]->f), 1);
+        hz = hz0;
+        for (i = 0; i < 4; ++i) {                    /* particles i | i + 4: (f gx gy gz | f gx gy gz) */
+            const couette_dsmc__lay *a = F + (uint32_t)J[i], *b = F + (uint32_t)J[i + 4];
+            r[i] = _mm512_insertf64x4(_mm512_castpd256_pd512(_mm256_loadu_pd(&a->f)), _mm256_loadu_pd(&b->f), 1);
+            hz += a->lam + b->lam;
+        }
+        if (hz > E) break;
         t[0] = _mm512_unpacklo_pd(r[0], r[1]); t[1] = _mm512_unpackhi_pd(r[0], r[1]);   /* (f0 f1 | gy0 gy1 | f4 f5 | gy4 gy5), */
         t[2] = _mm512_unpacklo_pd(r[2], r[3]); t[3] = _mm512_unpackhi_pd(r[2], r[3]);   /* (gx0 gx1 | gz0 gz1 | ...), 2 3 6 7 */
         f = _mm512_permutex2var_pd(t[0], iA, t[2]); gy = _mm512_permutex2var_pd(t[0], iB, t[2]);
@@ -1339,8 +1333,13 @@ static long couette_dsmc__move_wide(couette_dsmc__pass_ctx *P, long k, long e)
         uint64_t hz;
         if (!(k & 7)) couette_dsmc__move_prefetch(Y, VX, VY, VZ, k, n);
         _mm_storeu_si128((__m128i *)(void *)J, _mm256_cvttpd_epi32(_mm256_mul_pd(_mm256_add_pd(y, H), INV)));
-        if ((hz = couette_dsmc__group_layers(F, J, W, hz0, L)) > E) break;
-        for (i = 0; i < 4; ++i) r[i] = _mm256_loadu_pd(&L[i]->f);                       /* (f gx gy gz) of particle i */
+        hz = hz0;
+        for (i = 0; i < 4; ++i) {                    /* (f gx gy gz) of particle i */
+            const couette_dsmc__lay *a = F + (uint32_t)J[i];
+            r[i] = _mm256_loadu_pd(&a->f);
+            hz += a->lam;
+        }
+        if (hz > E) break;
         t[0] = _mm256_unpacklo_pd(r[0], r[1]); t[1] = _mm256_unpackhi_pd(r[0], r[1]);   /* (f0 f1 gy0 gy1), (gx0 gx1 gz0 gz1) */
         t[2] = _mm256_unpacklo_pd(r[2], r[3]); t[3] = _mm256_unpackhi_pd(r[2], r[3]);
         f = _mm256_permute2f128_pd(t[0], t[2], 0x20); gy = _mm256_permute2f128_pd(t[0], t[2], 0x31);
