@@ -131,8 +131,17 @@ $(B)/test_dsmc_c11_quick: $(B)/test_dsmc_c11
 $(B)/test_dsmc_sanitize_quick: $(B)/test_dsmc_sanitize
 	printf '#!/bin/sh\nexec %s quick\n' "$$(pwd)/$<" > $@ && chmod +x $@
 
+# the measuring programs, which make test does not run: compiled (not linked), warnings as
+# errors, portable and for this CPU, so that they do not rot between benchmarks
+BENCHSRC := tests/bench.c tests/bench_sorted.c tests/bench_kinetic.c tests/sparta/rate.c
+$(B)/bench_syntax.ok: $(BENCHSRC) tests/bench_baseline.h tests/bench_clock.h $(HDR) $(DHDR) | $(B)
+	@for f in $(BENCHSRC); do for arch in "" "$(NATIVE)"; do \
+	    echo "$(CC) -O2 $$arch -std=c99 $(WARN) -c $$f"; \
+	    $(CC) -O2 $$arch -std=c99 $(WARN) -I. -c -o /dev/null $$f || exit 1; done; done
+	touch $@
+
 # tests/test_scale.sh runs the MPI build too: make test needs mpicc (CI installs it)
-test: $(B)/cpp_syntax.ok $(TESTS) $(B)/couette-sim $(B)/couette-sim-mpi $(B)/couette-sim-tsan
+test: $(B)/cpp_syntax.ok $(B)/bench_syntax.ok $(TESTS) $(B)/couette-sim $(B)/couette-sim-mpi $(B)/couette-sim-tsan
 	@sh tests/run_all.sh $(TESTS)
 
 # ---- the paper's figures (gnuplot-nox; FIGURES_QUICK=1 for the few-minute version) ----
