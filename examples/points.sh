@@ -17,39 +17,12 @@
 # and sh examples/sweep.sh collects the runs into dsmc_points.tsv (every point is
 # then skipped as done, provided the same FIGURES_QUICK / FIGURES_DIR).
 set -eu
-if [ "${FIGURES_QUICK:-0}" = 1 ]; then
-    POINTS="10:3.25 10:8 4:20"
-else
-    POINTS="10:2 10:3.25 10:5 10:8 10:13 10:20 5:20 3:20"
-fi
+. "$(dirname "$0")/sweep_points.sh"
 R=${REPLICAS:-1}
 
-# one line per run: alpha mu L U (sweep.sh's list())
-list() {
-    if [ -n "${SWEEP_POINTS:-}" ]; then
-        for p in $SWEEP_POINTS; do echo "$p" | tr ':' ' '; done
-        return
-    fi
-    for alpha in 1 0.9 0.8; do
-        for mu in 0.5 1 2; do
-            for p in $POINTS; do
-                echo "$alpha $mu ${p#*:} ${p%%:*}"
-            done
-        done
-    done
-}
-
 echo "# examples/points.sh${FIGURES_QUICK:+ FIGURES_QUICK=$FIGURES_QUICK}${REPLICAS:+ REPLICAS=$R}: the sweep of examples/sweep.sh"
-list | while read -r alpha mu L U; do
-    # sweep.sh's sizes: N per species, layers of 0.02 widened to keep >= 200 (quick: 50)
-    # particles a layer, transient ~0.5 L^2 to the steady state, then the averaging
-    if [ "${FIGURES_QUICK:-0}" = 1 ]; then
-        set -- $(awk -v L="$L" 'BEGIN { n = 8000; m = int(L / 0.02 + 0.5); if (m > n / 50) m = int(n / 50);
-                                         printf "%d %d %g %g", n, m, 5 + 0.1 * L * L, 15 }')
-    else
-        set -- $(awk -v L="$L" 'BEGIN { n = 5000 * L; if (n < 50000) n = 50000; m = int(L / 0.02 + 0.5);
-                                         if (m > n / 200) m = int(n / 200); printf "%d %d %g %g", n, m, 30 + 0.5 * L * L, 150 }')
-    fi
+sweep_list | while read -r alpha mu L U; do
+    set -- $(sweep_sizes "$L")     # N layers t_transient t_average
     avg=$4
     rep=""
     if [ "$R" -gt 1 ]; then

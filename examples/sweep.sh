@@ -28,30 +28,14 @@ set -eu
 cd "$(dirname "$0")/.."
 SIM=${SWEEP_SIM:-build/couette-sim}
 [ -x "$SIM" ] || { echo "sweep: $SIM missing; run make first" >&2; exit 1; }
+. examples/sweep_points.sh          # POINTS, sweep_list, sweep_sizes
 if [ "${FIGURES_QUICK:-0}" = 1 ]; then
     OUT=${FIGURES_DIR:-build/figures-quick}
-    POINTS="10:3.25 10:8 4:20"
 else
     OUT=${FIGURES_DIR:-examples/figures}
-    POINTS="10:2 10:3.25 10:5 10:8 10:13 10:20 5:20 3:20"
 fi
 JOBS=${FIGURES_JOBS:-1}
 mkdir -p "$OUT/runs"
-
-# one line per run: alpha mu L U
-list() {
-    if [ -n "${SWEEP_POINTS:-}" ]; then
-        for p in $SWEEP_POINTS; do echo "$p" | tr ':' ' '; done
-        return
-    fi
-    for alpha in 1 0.9 0.8; do
-        for mu in 0.5 1 2; do
-            for p in $POINTS; do
-                echo "$alpha $mu ${p#*:} ${p%%:*}"
-            done
-        done
-    done
-}
 
 run_one() {
     alpha=$1; mu=$2; L=$3; U=$4
@@ -68,17 +52,7 @@ run_one() {
         rm -rf "$lock"; mkdir "$lock" 2>/dev/null || return 0
     fi
     sh -c 'echo $PPID' >"$lock/pid"
-    # particles N per species; layers of 0.02 l-bar (the paper's), widened where
-    # needed to keep >= 200 particles per layer (the stepper's fields are layer means,
-    # with an O(1/N_layer) bias; see couette_dsmc.h); transient ~0.5 L^2 to the steady
-    # state, then the averaging time
-    if [ "${FIGURES_QUICK:-0}" = 1 ]; then
-        set -- $(awk -v L="$L" 'BEGIN { n = 8000; m = int(L / 0.02 + 0.5); if (m > n / 50) m = int(n / 50);
-                                         printf "%d %d %g %g", n, m, 5 + 0.1 * L * L, 15 }')
-    else
-        set -- $(awk -v L="$L" 'BEGIN { n = 5000 * L; if (n < 50000) n = 50000; m = int(L / 0.02 + 0.5);
-                                         if (m > n / 200) m = int(n / 200); printf "%d %d %g %g", n, m, 30 + 0.5 * L * L, 150 }')
-    fi
+    set -- $(sweep_sizes "$L")     # N layers t_transient t_average (sweep_points.sh)
     if [ -s "$ck" ]; then     # an interrupted run continues from its checkpoint
         "$SIM" --quiet --resume "$ck" --checkpoint "$ck" --checkpoint-every 300 >"$f.part" 2>"$OUT/runs/$tag.err"
     else
@@ -92,9 +66,9 @@ run_one() {
 
 if [ "$JOBS" -gt 1 ]; then
     export OUT FIGURES_QUICK SIM SWEEP_SEED SWEEP_EXTRA
-    list | xargs -P "$JOBS" -n 4 sh -c "$(sed -n '/^run_one()/,/^}/p' "$0"); run_one \"\$@\"" sh
+    sweep_list | xargs -P "$JOBS" -n 4 sh -c ". examples/sweep_points.sh; $(sed -n '/^run_one()/,/^}/p' "$0"); run_one \"\$@\"" sh
 else
-    list | while read -r alpha mu L U; do run_one "$alpha" "$mu" "$L" "$U"; done
+    sweep_list | while read -r alpha mu L U; do run_one "$alpha" "$mu" "$L" "$U"; done
 fi
 
 # collect: one row per point, dsmc value, error and theory for each quantity (by name)
@@ -103,7 +77,7 @@ Q="a gamma chi n1_n2 u1_minus_u2 eta1 N1 M1 lambda1 phi1 eta lambda phi a_spread
     printf 'alpha\tmu\tomega\tL\tU'
     for q in $Q; do printf '\t%s\t%s_err\t%s_theory' "$q" "$q" "$q"; done
     printf '\n'
-    list | while read -r alpha mu L U; do
+    sweep_list | while read -r alpha mu L U; do
         f="$OUT/runs/a${alpha}_mu${mu}_L${L}_U${U}.tsv"
         [ -s "$f" ] || continue
         awk -v A="$alpha" -v M="$mu" -v L="$L" -v U="$U" -v Q="$Q" -F '\t' '
