@@ -134,7 +134,7 @@ $(B)/test_dsmc_sanitize_quick: $(B)/test_dsmc_sanitize
 # the measuring programs, which make test does not run: compiled (not linked), warnings as
 # errors, portable and for this CPU, so that they do not rot between benchmarks
 BENCHSRC := tests/bench.c tests/bench_sorted.c tests/bench_kinetic.c tests/sparta/rate.c
-$(B)/bench_syntax.ok: $(BENCHSRC) tests/bench_baseline.h tests/bench_clock.h $(HDR) $(DHDR) | $(B)
+$(B)/bench_syntax.ok: $(BENCHSRC) tests/bench_baseline.h tests/bench_clock.h tests/bench_stream.h $(HDR) $(DHDR) | $(B)
 	@for f in $(BENCHSRC); do for arch in "" "$(NATIVE)"; do \
 	    echo "$(CC) -O2 $$arch -std=c99 $(WARN) -c $$f"; \
 	    $(CC) -O2 $$arch -std=c99 $(WARN) -I. -c -o /dev/null $$f || exit 1; done; done
@@ -150,12 +150,12 @@ figures: all
 
 # ---- benchmarks and reports ----
 # -O3 and this CPU for the stepper and the streaming loop it is compared with alike
-$(B)/bench: tests/bench.c tests/bench_baseline.h tests/bench_clock.h $(HDR) $(DHDR) | $(B)
+$(B)/bench: tests/bench.c tests/bench_baseline.h tests/bench_clock.h tests/bench_stream.h $(HDR) $(DHDR) | $(B)
 	$(CC) -O3 $(NATIVE) -std=c99 -Wall -Wextra -o $@ $< $(LDLIBS)
 bench: $(B)/bench
 	@$(B)/bench
 # a lower bound of the layer-sorted design of the kinetic step (AVX-512F builds; README)
-$(B)/bench_sorted: tests/bench_sorted.c tests/bench_clock.h $(HDR) $(DHDR) | $(B)
+$(B)/bench_sorted: tests/bench_sorted.c tests/bench_clock.h tests/bench_stream.h $(HDR) $(DHDR) | $(B)
 	$(CC) -O3 $(NATIVE) -std=c99 -Wall -Wextra -I. -o $@ $< $(LDLIBS)
 bench-sorted: $(B)/bench_sorted
 	@$(B)/bench_sorted $(N)

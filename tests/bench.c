@@ -7,6 +7,7 @@
 #include "../couette_dsmc.h"
 #include "bench_baseline.h"
 #include "bench_clock.h"
+#include "bench_stream.h"
 #include <stdio.h>
 #include <stdlib.h>
 
@@ -25,19 +26,6 @@ static volatile double sink;
         }                                                            \
         (out) = best_ / (n);                                         \
     } while (0)
-
-/* one step of the streaming loop; a function of its own that the compiler may not
-   inline, so that it cannot interchange the loops over steps and particles (gcc -O3
-   does, and then streams the arrays once for all steps: 0.26 ns a "particle-step") */
-#if defined(__GNUC__) || defined(__clang__)
-__attribute__((noinline))
-#endif
-static void stream_step(double *y, double *vx, double *vy, double *vz, long N, double f, double dt)
-{
-    long k;
-    for (k = 0; k < N; ++k) { y[k] += vy[k] * dt; vx[k] *= f; vy[k] *= f; vz[k] *= f; }
-}
-static void (*volatile stream_fn)(double *, double *, double *, double *, long, double, double) = stream_step;
 
 /* The kinetic-model stepper next to a loop that only streams the same particle
    arrays (y, vx, vy, vz: read and written once per step), the memory limit. */

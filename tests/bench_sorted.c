@@ -24,6 +24,7 @@
 #include <string.h>
 #ifdef __AVX512F__
 #include "bench_clock.h"
+#include "bench_stream.h"
 #include <immintrin.h>
 
 enum { M = 163, MOVE = 0, STAYERS = 1, LEAVERS = 2 };
@@ -102,14 +103,6 @@ static inline __attribute__((always_inline)) void step(sorted *S, double *Y, dou
 static void step_move(sorted *S, double *Y, double *VX, double *VY, double *VZ) { step(S, Y, VX, VY, VZ, MOVE); }
 static void step_stayers(sorted *S, double *Y, double *VX, double *VY, double *VZ) { step(S, Y, VX, VY, VZ, STAYERS); }
 static void step_leavers(sorted *S, double *Y, double *VX, double *VY, double *VZ) { step(S, Y, VX, VY, VZ, LEAVERS); }
-
-/* the bench's streaming loop (tests/bench.c) */
-__attribute__((noinline)) static void stream_step(double *y, double *vx, double *vy, double *vz, long N, double f, double dt)
-{
-    long k;
-    for (k = 0; k < N; ++k) { y[k] += vy[k] * dt; vx[k] *= f; vy[k] *= f; vz[k] *= f; }
-}
-static void (*volatile stream_fn)(double *, double *, double *, double *, long, double, double) = stream_step;
 
 static uint64_t rng_state = 88172645463325252u;
 static double unif(void)
