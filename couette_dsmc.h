@@ -1225,8 +1225,9 @@ static COUETTE_DSMC__HOT_INLINE void couette_dsmc__move_one(couette_dsmc__pass_c
    far enough ahead for the moves. Measured on the Fig. 3 system (tests/bench_kinetic.c,
    AVX-512 moves, interleaved, 2026-12-19, five rounds): 3.17-3.25 against 3.95-4.36 ns
    a particle-step at 4e6, 2.74-3.00 against 3.32-3.49 at 4e5; 512 and 1536 particles on
-   gave the same within 3 %. One prefetch a line (8 particles); the results are those
-   without it. */
+   gave the same within 3 %. One prefetch a line: particle k's move prefetches only
+   when k starts a line (k a multiple of 8, as every AVX-512 group is); the results are
+   those without it. */
 #define COUETTE_DSMC__MOVE_AHEAD 1024
 /* the particle whose lines particle k's move prefetches (of n: within the arrays) */
 static COUETTE_DSMC__HOT_INLINE long couette_dsmc__ahead(long k, long n)
@@ -1236,7 +1237,9 @@ static COUETTE_DSMC__HOT_INLINE long couette_dsmc__ahead(long k, long n)
 static COUETTE_DSMC__HOT_INLINE void couette_dsmc__move_prefetch(const double *Y, const double *VX, const double *VY,
                                                                   const double *VZ, long k, long n)
 {
-    const long a = couette_dsmc__ahead(k, n);
+    long a;
+    if (k & 7) return;
+    a = couette_dsmc__ahead(k, n);
     COUETTE_DSMC__PREFETCHW(Y + a); COUETTE_DSMC__PREFETCHW(VX + a);
     COUETTE_DSMC__PREFETCHW(VY + a); COUETTE_DSMC__PREFETCHW(VZ + a);
 }
@@ -1331,7 +1334,7 @@ static long couette_dsmc__move_wide(couette_dsmc__pass_ctx *P, long k, long e)
         const __m256d y = _mm256_loadu_pd(Y + k);
         __m256d r[4], t[4], f, gx, gy, gz, x, v, w, yn;
         uint64_t hz;
-        if (!(k & 7)) couette_dsmc__move_prefetch(Y, VX, VY, VZ, k, n);
+        couette_dsmc__move_prefetch(Y, VX, VY, VZ, k, n);
         _mm_storeu_si128((__m128i *)(void *)J, _mm256_cvttpd_epi32(_mm256_mul_pd(_mm256_add_pd(y, H), INV)));
         hz = hz0;
         for (i = 0; i < 4; ++i) {                    /* (f gx gy gz) of particle i */
@@ -1547,12 +1550,11 @@ static void couette_dsmc__centre_step(couette_dsmc *s, int sp, double *dst)
 
 static COUETTE_DSMC__HOT_INLINE void couette_dsmc__pass_body(couette_dsmc *s, int sp, double *samp, const int sampling)
 {
-    const couette_dsmc_config *c = &s->cfg;
-    const long n = sp == 1 ? c->N1 : c->N2;
-    const int M = c->layers;
+    const int M = s->cfg.layers;
     couette_dsmc__pass_ctx P;
-    long b;
+    long b, n;
     couette_dsmc__ctx(s, sp, &P);
+    n = P.n;
     P.samp = samp;
     P.hz = s->hz_sum[sp]; P.E = s->hz_next[sp];
     P.nrelax = 0;
@@ -1575,7 +1577,7 @@ static COUETTE_DSMC__HOT_INLINE void couette_dsmc__pass_body(couette_dsmc *s, in
 #endif
 #if COUETTE_DSMC__SSE2
         for (; k + 1 < e; k += 2) {   /* (in wide builds only the block's last few) */
-            if (!(k & 7)) couette_dsmc__move_prefetch(P.Y, P.VX, P.VY, P.VZ, k, n);
+            couette_dsmc__move_prefetch(P.Y, P.VX, P.VY, P.VZ, k, n);
             if (!couette_dsmc__move_two(&P, k)) {
                 couette_dsmc__move_one(&P, k, sampling);
                 couette_dsmc__move_one(&P, k + 1, sampling);
@@ -1583,7 +1585,7 @@ static COUETTE_DSMC__HOT_INLINE void couette_dsmc__pass_body(couette_dsmc *s, in
         }
 #endif
         for (; k < e; ++k) {
-            if (!(k & 7)) couette_dsmc__move_prefetch(P.Y, P.VX, P.VY, P.VZ, k, n);
+            couette_dsmc__move_prefetch(P.Y, P.VX, P.VY, P.VZ, k, n);
             couette_dsmc__move_one(&P, k, sampling);
         }
         if (b > 0) couette_dsmc__tally(&P, b - COUETTE_DSMC__BLOCK, b, sampling);
@@ -1698,7 +1700,9 @@ static COUETTE_DSMC__HOT_INLINE int32_t couette_dsmc__fly_one(couette_dsmc *s, i
    wait on memory) */
 static COUETTE_DSMC__HOT_INLINE void couette_dsmc__flight_prefetch(const couette_dsmc__fly_ctx *F, long k, long n)
 {
-    const long a = couette_dsmc__ahead(k, n);
+    long a;
+    if (k & 7) return;                                   /* one a line */
+    a = couette_dsmc__ahead(k, n);
     COUETTE_DSMC__PREFETCHW(F->Y + a); COUETTE_DSMC__PREFETCH(F->VY + a);
 }
 
@@ -1778,7 +1782,7 @@ static int couette_dsmc__flight(couette_dsmc *s, int sp)
                 const long k = b + i;
                 const __m128d yn = _mm_add_pd(_mm_loadu_pd(F.Y + k), _mm_mul_pd(_mm_loadu_pd(F.VY + k), DT));
                 __m128i c, gt;
-                if (!(k & 7)) couette_dsmc__flight_prefetch(&F, k, n);
+                couette_dsmc__flight_prefetch(&F, k, n);
                 if (_mm_movemask_pd(_mm_cmpgt_pd(_mm_andnot_pd(SIGN, yn), H))) {
                     J[i] = couette_dsmc__fly_one(s, sp, &F, k);
                     J[i + 1] = couette_dsmc__fly_one(s, sp, &F, k + 1);
@@ -1793,7 +1797,7 @@ static int couette_dsmc__flight(couette_dsmc *s, int sp)
         }
 #endif
         for (; i < e; ++i) {
-            if (!((b + i) & 7)) couette_dsmc__flight_prefetch(&F, b + i, n);
+            couette_dsmc__flight_prefetch(&F, b + i, n);
             J[i] = couette_dsmc__fly_one(s, sp, &F, b + i);
         }
         if (big) ns = couette_dsmc__file(idx, start, end, sps, spill, cap, ns, J, b, e, 1);
