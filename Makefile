@@ -18,7 +18,7 @@ HDR     := couette.h
 DHDR    := couette_dsmc.h
 TESTHDR := tests/reference_data.h tests/ns_data.h tests/check.h
 
-.PHONY: all test mpi bench bench-sorted bench-versions demo figures accuracy tables reference clean
+.PHONY: all test mpi bench bench-sorted bench-versions bench-parts demo figures accuracy tables reference clean
 
 all: $(B)/coefficients $(B)/couette-sim
 
@@ -133,11 +133,12 @@ $(B)/test_dsmc_sanitize_quick: $(B)/test_dsmc_sanitize
 
 # the measuring programs, which make test does not run: compiled (not linked), warnings as
 # errors, portable and for this CPU, so that they do not rot between benchmarks
-BENCHSRC := tests/bench.c tests/bench_sorted.c tests/bench_kinetic.c tests/sparta/rate.c
-$(B)/bench_syntax.ok: $(BENCHSRC) tests/bench_baseline.h tests/bench_clock.h tests/bench_stream.h $(HDR) $(DHDR) | $(B)
+BENCHSRC := tests/bench.c tests/bench_sorted.c tests/bench_kinetic.c tests/bench_relax_rate.c tests/sparta/rate.c
+$(B)/bench_syntax.ok: $(BENCHSRC) tests/bench_baseline.h tests/bench_clock.h tests/bench_stream.h tests/bench_parts.sh $(HDR) $(DHDR) | $(B)
 	@for f in $(BENCHSRC); do for arch in "" "$(NATIVE)"; do \
 	    echo "$(CC) -O2 $$arch -std=c99 $(WARN) -c $$f"; \
 	    $(CC) -O2 $$arch -std=c99 $(WARN) -I. -c -o /dev/null $$f || exit 1; done; done
+	CC="$(CC)" NATIVE="$(NATIVE)" sh tests/bench_parts.sh check
 	touch $@
 
 # tests/test_scale.sh runs the MPI build too: make test needs mpicc (CI installs it)
@@ -162,6 +163,9 @@ bench-sorted: $(B)/bench_sorted
 # the kinetic stepper against another commit's (REV, default the first-order stepper)
 bench-versions:
 	@CC="$(CC)" NATIVE="$(NATIVE)" sh tests/bench_versions.sh $(REV)
+# where the kinetic step's time goes: tally, relaxations, moves, next to the streaming loop
+bench-parts:
+	@CC="$(CC)" NATIVE="$(NATIVE)" sh tests/bench_parts.sh $(N)
 
 $(B)/accuracy: tests/accuracy.c $(HDR) $(TESTHDR) | $(B)
 	$(CC) -O2 -std=c99 $(WARN) -o $@ $< $(LDLIBS)

@@ -3,18 +3,45 @@
    particles (argv[1], default 4e5), best of 5 repetitions of 2e8/N steps (or argv[2]
    steps, e.g. for a run under callgrind; 0 for the default), in the transient (no
    sampling) or, with argv[3] = "sampling", in the averaging time (the moments
-   sampled every 10 steps, as in the sweep). Built against whichever couette_dsmc.h
-   the include path finds first, so that two versions of the header can be timed side
+   sampled every 10 steps, as in the sweep), or, with argv[3] = "stream", the
+   benchmarks' streaming loop (tests/bench_stream.h) over four 64-byte aligned arrays
+   of N doubles, as make bench times it. Built against whichever couette_dsmc.h the
+   include path finds first, so that two versions of the header (tests/
+   bench_versions.sh), or variants of one (tests/bench_parts.sh), can be timed side
    by side on the same machine. */
-#define _POSIX_C_SOURCE 199309L
+#define _POSIX_C_SOURCE 200112L   /* posix_memalign */
 #define COUETTE_IMPLEMENTATION
 #include "couette.h"
 #define COUETTE_DSMC_IMPLEMENTATION
 #include "couette_dsmc.h"
 #include "bench_clock.h"
+#include "bench_stream.h"
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+
+/* best of 5 of `steps` steps of the streaming loop, ns a particle-step (< 0: no memory) */
+static double stream_ns(long N, long steps)
+{
+    void *a[4] = {0, 0, 0, 0};
+    double *y, *vx, *vy, *vz, best = 1e300;
+    long k;
+    int q, r, bad = 0;
+    for (q = 0; q < 4; ++q) bad |= posix_memalign(&a[q], 64, sizeof(double) * N) != 0;
+    y = a[0]; vx = a[1]; vy = a[2]; vz = a[3];
+    if (bad) { free(y); free(vx); free(vy); free(vz); return -1; }
+    for (k = 0; k < N; ++k) { y[k] = 0; vx[k] = vy[k] = vz[k] = 1e-3 * (k % 7); }
+    for (r = 0; r < 5; ++r) {
+        double t = now();
+        long st;
+        for (st = 0; st < steps; ++st) stream_fn(y, vx, vy, vz, N, 0.999999, 3e-3);
+        t = now() - t;
+        if (t < best) best = t;
+    }
+    if (y[N / 2] != y[N / 2]) best = -1;             /* (keeps the loop's results live) */
+    free(y); free(vx); free(vy); free(vz);
+    return 1e9 * best / ((double)steps * N);
+}
 
 int main(int argc, char **argv)
 {
@@ -28,6 +55,12 @@ int main(int argc, char **argv)
     if (N < 1000) return 2;
     steps = argc > 2 && atol(argv[2]) > 0 ? atol(argv[2]) : (long)(2e8 / N);
     if (steps < 1) return 2;
+    if (argc > 3 && !strcmp(argv[3], "stream")) {
+        double t = stream_ns(N, steps);
+        if (t < 0) return 1;
+        printf("%.3f\n", t);
+        return 0;
+    }
     couette_dsmc_config_default(&c);
     c.N2 = N / 2; c.N1 = N - N / 2;
     c.t_transient = 1e6; c.t_average = 1; c.batches = 2;

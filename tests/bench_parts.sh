@@ -1,0 +1,75 @@
+#!/bin/sh
+# Where the kinetic step's time goes, on this machine: the step of this checkout next
+# to two variants of its header and the streaming loop make bench compares it with,
+# interleaved (a change of load hits all four), all built with the same flags.
+#   whole     couette_dsmc.h as it is (tests/bench_kinetic.c);
+#   no tally  the per-step moments added up on one step in 256 only (the layer fields
+#             then go stale between, but stay those of a sheared state: the relaxation
+#             rate stays of the same size, printed), the moves and relaxations as usual;
+#   moves     no tally and no relaxations (every hazard zero): the wide moves, the
+#             walls and the per-step overhead alone;
+#   stream    the streaming loop over four arrays of N doubles (tests/bench_stream.h).
+# Measurement variants only (made here with sed, not a mode of the library):
+#   sh tests/bench_parts.sh [N] [ROUNDS]      ns per particle-step, each round and best
+#   sh tests/bench_parts.sh check             only makes and compiles the variants (make
+#                                             test: the edits still apply to the header)
+set -eu
+cd "$(dirname "$0")/.."
+CHECK=0; [ "${1:-}" = check ] && { CHECK=1; shift; }
+N=${1:-400000}
+ROUNDS=${2:-3}
+CC=${CC:-cc}
+NATIVE=${NATIVE-$($CC -march=native -E -x c /dev/null >/dev/null 2>&1 && echo -march=native || echo "")}
+T=$(mktemp -d "${TMPDIR:-/tmp}/couette-bp.XXXXXX")
+trap 'rm -rf "$T"' EXIT
+# edit SRC DST FROM TO [FROM TO ...]: DST is SRC with each line that starts with FROM
+# starting with TO instead; each FROM must start exactly one line
+edit() {
+    src=$1; dst=$2; shift 2
+    cp "$src" "$dst"
+    while [ $# -gt 1 ]; do
+        from="^$(printf '%s' "$1" | sed 's/[][\.*^$|]/\\&/g')"
+        c=$(grep -c -- "$from" "$dst" || true)
+        if [ "$c" != 1 ]; then echo "bench_parts: '$1' starts $c lines of couette_dsmc.h" >&2; exit 1; fi
+        sed "s|$from|$(printf '%s' "$2" | sed 's/[\&|]/\\&/g')|" "$dst" >"$dst.tmp"
+        mv "$dst.tmp" "$dst"
+        shift 2
+    done
+}
+mkdir "$T/notally" "$T/moves"
+cp couette.h "$T/notally/"; cp couette.h "$T/moves/"
+ONE='!(s->step & 255)'
+edit couette_dsmc.h "$T/notally/couette_dsmc.h" \
+    '    COUETTE_DSMC_MEMSET(P.acc, 0,' "    if ($ONE) COUETTE_DSMC_MEMSET(P.acc, 0," \
+    '        if (b > 0) couette_dsmc__tally(' "        if ($ONE && b > 0) couette_dsmc__tally(" \
+    '    if (n > 0) couette_dsmc__tally(' "    if ($ONE && n > 0) couette_dsmc__tally(" \
+    '    couette_dsmc__fold(P.acc, M, COUETTE_DSMC__ACC);' "    if ($ONE) couette_dsmc__fold(P.acc, M, COUETTE_DSMC__ACC);"
+edit "$T/notally/couette_dsmc.h" "$T/moves/couette_dsmc.h" \
+    '    if (!(x > 0)) return 0;' '    if (x == x || !(x == x)) return 0;'
+if [ "$CHECK" = 1 ]; then
+    for v in notally moves; do
+        for f in tests/bench_kinetic.c tests/bench_relax_rate.c; do
+            $CC -std=c99 -Wall -Wextra -I"$T/$v" -Itests -fsyntax-only $f
+        done
+    done
+    echo "bench_parts: the variants build"
+    exit 0
+fi
+for v in notally moves; do
+    $CC -O3 $NATIVE -std=c99 -I"$T/$v" -Itests -o "$T/b_$v" tests/bench_kinetic.c -lm
+    $CC -O2 $NATIVE -std=c99 -I"$T/$v" -o "$T/r_$v" tests/bench_relax_rate.c -lm
+done
+$CC -O3 $NATIVE -std=c99 -I. -o "$T/b_whole" tests/bench_kinetic.c -lm
+$CC -O2 $NATIVE -std=c99 -I. -o "$T/r_whole" tests/bench_relax_rate.c -lm
+echo "kinetic step by parts, Fig. 3 system, N = $N, ns per particle-step ($CC -O3 $NATIVE)"
+echo "  relaxations per particle-step (gas, impurity): whole $("$T/r_whole" "$N"), no tally $("$T/r_notally" "$N"), moves $("$T/r_moves" "$N")"
+i=0
+while [ "$i" -lt "$ROUNDS" ]; do
+    w=$("$T/b_whole" "$N"); t=$("$T/b_notally" "$N"); m=$("$T/b_moves" "$N"); s=$("$T/b_whole" "$N" 0 stream)
+    echo "  whole $w   no tally $t   moves $m   stream $s"
+    echo "$w $t $m $s" >>"$T/all"
+    i=$((i + 1))
+done
+awk 'NR == 1 { for (j = 1; j <= 4; ++j) b[j] = $j } { for (j = 1; j <= 4; ++j) if ($j < b[j]) b[j] = $j }
+    END { printf "  best: whole %.3f (%.1f x stream), no tally %.3f (%.1f x), moves %.3f (%.1f x), stream %.3f\n",
+          b[1], b[1] / b[4], b[2], b[2] / b[4], b[3], b[3] / b[4], b[4] }' "$T/all"
