@@ -18,7 +18,7 @@ HDR     := couette.h
 DHDR    := couette_dsmc.h
 TESTHDR := tests/reference_data.h tests/ns_data.h tests/check.h
 
-.PHONY: all test mpi bench bench-sorted bench-versions bench-parts demo figures accuracy tables reference clean
+.PHONY: all test mpi bench bench-sorted bench-versions bench-parts fuzz demo figures accuracy tables reference clean
 
 all: $(B)/coefficients $(B)/couette-sim
 
@@ -45,7 +45,7 @@ TESTS := $(B)/test_c99 $(B)/test_c11 $(B)/test_sanitize $(B)/test_solver $(B)/te
          $(B)/test_simd $(B)/test_simd_native $(B)/test_simd_avx2 $(B)/test_simd_gnu $(B)/test_cpp11 $(B)/test_cpp11_native $(B)/test_cpp11_clang $(B)/test_cpp17_clang \
          $(B)/test_dsmc $(B)/test_dsmc_c11_quick $(B)/test_dsmc_sanitize_quick \
          $(B)/test_payback $(B)/test_payback_energy $(B)/test_payback_none \
-         $(B)/fuzz_checkpoint $(B)/fuzz_points tests/test_cli.sh tests/test_scale.sh
+         $(B)/fuzz_checkpoint $(B)/fuzz_points tests/fuzz_lib.sh tests/test_cli.sh tests/test_scale.sh
 
 $(B)/test_c99: tests/test_couette.c $(HDR) $(TESTHDR) | $(B)
 	$(CC) $(CFLAGS) -std=c99 $(WARN) -o $@ $< $(LDLIBS)
@@ -118,7 +118,7 @@ $(B)/test_payback_energy: tests/test_payback.c tests/check.h $(DHDR) | $(B)
 $(B)/test_payback_none: tests/test_payback.c tests/check.h $(DHDR) | $(B)
 	$(CC) $(CFLAGS) -std=c11 $(WARN) -o $@ $< $(LDLIBS)
 # hostile checkpoints: targeted and random corruptions must be refused, never crash
-$(B)/fuzz_checkpoint: tests/fuzz_checkpoint.c tests/check.h $(DHDR) | $(B)
+$(B)/fuzz_checkpoint: tests/fuzz_checkpoint.c tests/check.h tests/particles_ok.h $(DHDR) | $(B)
 	$(CC) $(SAN) -std=c99 $(WARN) -o $@ $< $(LDLIBS)
 # the threads of couette-sim under ThreadSanitizer (tests/test_scale.sh runs a set and a sweep)
 $(B)/couette-sim-tsan: examples/simulate.c $(HDR) $(DHDR) | $(B)
@@ -140,9 +140,16 @@ $(B)/bench_syntax.ok: $(BENCHSRC) tests/bench_baseline.h tests/bench_clock.h tes
 	    $(CC) -O2 $$arch -std=c99 $(WARN) -I. -c -o /dev/null $$f || exit 1; done; done
 	CC="$(CC)" NATIVE="$(NATIVE)" sh tests/bench_parts.sh check
 	touch $@
+# tests/fuzz_lib.c (libFuzzer, built by tests/fuzz_lib.sh with clang): its targets and
+# its seed writer compiled by $(CC) too, warnings as errors
+$(B)/fuzz_lib_syntax.ok: tests/fuzz_lib.c tests/particles_ok.h examples/simulate.c $(HDR) $(DHDR) | $(B)
+	@for d in "" -DFUZZ_MAKE_SEEDS; do \
+	    echo "$(CC) -O1 -std=c99 $(WARN) $$d -pthread -c tests/fuzz_lib.c"; \
+	    $(CC) -O1 -std=c99 $(WARN) $$d -pthread -c -o /dev/null tests/fuzz_lib.c || exit 1; done
+	touch $@
 
 # tests/test_scale.sh runs the MPI build too: make test needs mpicc (CI installs it)
-test: $(B)/cpp_syntax.ok $(B)/bench_syntax.ok $(TESTS) $(B)/couette-sim $(B)/couette-sim-mpi $(B)/couette-sim-tsan
+test: $(B)/cpp_syntax.ok $(B)/bench_syntax.ok $(B)/fuzz_lib_syntax.ok $(TESTS) $(B)/couette-sim $(B)/couette-sim-mpi $(B)/couette-sim-tsan
 	@sh tests/run_all.sh $(TESTS)
 
 # ---- the paper's figures (gnuplot-nox; FIGURES_QUICK=1 for the few-minute version) ----
@@ -163,6 +170,12 @@ bench-sorted: $(B)/bench_sorted
 # the kinetic stepper against another commit's (REV, default the first-order stepper)
 bench-versions:
 	@CC="$(CC)" NATIVE="$(NATIVE)" sh tests/bench_versions.sh $(REV)
+# coverage-guided fuzzing by hand (clang with libFuzzer; make test runs a fixed number
+# of inputs of each target): FUZZ = checkpoint, points, options or manifest, FUZZ_TIME s
+FUZZ ?= checkpoint
+FUZZ_TIME ?= 600
+fuzz:
+	@sh tests/fuzz_lib.sh $(FUZZ) $(FUZZ_TIME)
 # where the kinetic step's time goes: tally, relaxations, moves, next to the streaming loop
 bench-parts:
 	@CC="$(CC)" NATIVE="$(NATIVE)" sh tests/bench_parts.sh $(N)

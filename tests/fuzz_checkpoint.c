@@ -33,6 +33,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include "particles_ok.h"
 #if defined(__unix__) || defined(__APPLE__)
 #include <fcntl.h>
 #include <signal.h>
@@ -111,22 +112,6 @@ static couette_dsmc *make(const couette_dsmc_config *c, void **mem)
     return s;
 }
 
-/* the particles are finite and inside the walls */
-static int particles_ok(const couette_dsmc *s)
-{
-    const couette_dsmc_config *c = couette_dsmc_get_config(s);
-    int sp;
-    long k;
-    for (sp = 1; sp <= 2; ++sp) {
-        couette_dsmc_particles p;
-        couette_dsmc_get_particles(s, sp, &p);
-        for (k = 0; k < p.n; ++k)
-            if (!(p.y[k] >= -0.5 * c->L && p.y[k] <= 0.5 * c->L) || !isfinite(p.vx[k]) || !isfinite(p.vy[k]) ||
-                !isfinite(p.vz[k]))
-                return 0;
-    }
-    return 1;
-}
 
 /* Every state of each base run validates and loads to bitwise its image; the images
    of the snapshots are kept; a run resumed from the middle one ends bitwise where

@@ -1,0 +1,79 @@
+#!/bin/sh
+# tests/fuzz_lib.c under libFuzzer, AddressSanitizer and UndefinedBehaviorSanitizer,
+# seeded with valid inputs (images of six small systems at three steps each, their
+# manifests, a points file and a command line). Needs clang with libFuzzer (FUZZCC).
+#   sh tests/fuzz_lib.sh                 make test: each of the four targets for a fixed
+#                                        number of inputs from its seeds (-seed=1: the
+#                                        same inputs every time), in a temporary folder;
+#                                        closes with "N passed, N failed"
+#   sh tests/fuzz_lib.sh TARGET [SECONDS]   by hand (make fuzz): one target, checkpoint,
+#                                        points, options or manifest, for SECONDS (600)
+#                                        on one core; the corpus stays in build/fuzz/TARGET
+#                                        for the next run, an input that crashed or
+#                                        failed a check in build/fuzz/ (crash-*)
+set -eu
+cd "$(dirname "$0")/.."
+root=$(pwd)
+FUZZCC=${FUZZCC:-clang}
+maxlen() {
+    case $1 in checkpoint) echo 65536 ;; points) echo 8192 ;; *) echo 4096 ;; esac
+}
+# build DIR: DIR/fuzz (the fuzzer) and DIR/seeds/TARGET/ (its seeds); 1 if the compiler
+# cannot build a libFuzzer program
+build() {
+    mkdir -p "$1/seeds/checkpoint" "$1/seeds/points" "$1/seeds/options" "$1/seeds/manifest"
+    $FUZZCC -O1 -std=c99 -DFUZZ_MAKE_SEEDS -pthread -o "$1/seeds-gen" tests/fuzz_lib.c -lm || return 1
+    "$1/seeds-gen" "$1/seeds" || return 1
+    $FUZZCC -O1 -g -std=c99 -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined \
+        -pthread -o "$1/fuzz" tests/fuzz_lib.c -lm || return 1
+}
+
+if [ $# -eq 0 ]; then
+    if ! printf 'int LLVMFuzzerTestOneInput(const char *d, unsigned long n) { (void)d; (void)n; return 0; }\n' |
+         $FUZZCC -fsanitize=fuzzer -x c -o /dev/null - >/dev/null 2>&1; then
+        echo "fuzz_lib: $FUZZCC cannot build libFuzzer programs: the coverage-guided fuzzing is skipped"
+        echo "0 passed, 0 failed"
+        exit 0
+    fi
+    T=$(mktemp -d "${TMPDIR:-/tmp}/couette-fuzz.XXXXXX")
+    trap 'rm -rf "$T"' EXIT
+    build "$T" || { echo "fuzz_lib: cannot build tests/fuzz_lib.c"; echo "0 passed, 1 failed"; exit 1; }
+    pass=0; fail=0
+    for t in checkpoint:50000 points:200000 options:200000 manifest:200000; do
+        name=${t%%:*}; runs=${t##*:}
+        mkdir "$T/corpus-$name"
+        if (cd "$T" && COUETTE_FUZZ=$name ./fuzz -runs="$runs" -seed=1 -max_len="$(maxlen "$name")" -timeout=20 \
+                -rss_limit_mb=4096 -print_final_stats=1 "corpus-$name" "seeds/$name" >"log-$name" 2>&1); then
+            echo "  $name: $runs inputs, $(sed -n 's/^stat::new_units_added: *//p' "$T/log-$name") new in the corpus, no crash, no failed check"
+            pass=$((pass + 1))
+        else
+            echo "FAIL [fuzz_lib] $name: a crash or a failed check:"
+            tail -n 30 "$T/log-$name"
+            fail=$((fail + 1))
+        fi
+    done
+    echo "$pass passed, $fail failed"
+    [ "$fail" -eq 0 ]
+    exit
+fi
+
+name=$1
+SECS=${2:-600}
+case $name in
+checkpoint | points | options | manifest) ;;
+*) echo "fuzz_lib.sh: no target '$name' (checkpoint, points, options, manifest)" >&2; exit 2 ;;
+esac
+O=$root/build/fuzz
+mkdir -p "$O/$name"
+build "$O" || { echo "fuzz_lib.sh: cannot build tests/fuzz_lib.c with $FUZZCC -fsanitize=fuzzer" >&2; exit 2; }
+echo "fuzzing $name for $SECS s (corpus build/fuzz/$name, seeds build/fuzz/seeds/$name)"
+cd "$O"
+if COUETTE_FUZZ=$name ./fuzz -max_total_time="$SECS" -max_len="$(maxlen "$name")" -timeout=20 -rss_limit_mb=4096 \
+       -print_final_stats=1 "$name" "seeds/$name" >"fuzz-$name.log" 2>&1; then
+    tail -n 6 "fuzz-$name.log"
+    echo "fuzz_lib.sh: $name: no crash, no failed check in $SECS s"
+else
+    tail -n 40 "fuzz-$name.log"
+    echo "fuzz_lib.sh: $name: a crash or a failed check (build/fuzz/fuzz-$name.log; the input: build/fuzz/crash-*)" >&2
+    exit 1
+fi
