@@ -3,9 +3,9 @@
 # seeded with valid inputs (images of six small systems at three steps each, their
 # manifests, a points file and a command line). Needs clang with libFuzzer (FUZZCC).
 #   sh tests/fuzz_lib.sh                 make test: each of the four targets for a fixed
-#                                        number of inputs from its seeds (-seed=1: the
-#                                        same inputs every time), in a temporary folder;
-#                                        closes with "N passed, N failed"
+#                                        number of inputs from its seeds (-seed=1; the
+#                                        inputs still differ a little between builds), in a
+#                                        temporary folder; closes with "N passed, N failed"
 #   sh tests/fuzz_lib.sh TARGET [SECONDS]   by hand (make fuzz): one target, checkpoint,
 #                                        points, options or manifest, for SECONDS (600)
 #                                        on one core; the corpus stays in build/fuzz/TARGET
