@@ -7,8 +7,9 @@
      checkpoint  the input is an image whose last 8 bytes are replaced by the checksum
                  of the rest (a checksum is no key), then checked and loaded: check and
                  load must agree, a refusal must leave *sim alone and say why; an
-                 accepted state must advance, measure, keep its particles finite and
-                 inside the walls, and save an image that validates again;
+                 accepted state must save the image back bitwise, advance, measure,
+                 keep its particles finite and inside the walls, and save an image
+                 that validates again;
      points      the input is a --sweep points file for couette-sim's parser;
      options     the input is a command line, its words separated by NUL bytes;
      manifest    the input is a replica-set manifest (couette-sim --replicas), its
@@ -30,7 +31,9 @@
         if (!(cond)) { fprintf(stderr, "fuzz_lib: check failed: %s (line %d)\n", #cond, __LINE__); abort(); } \
     } while (0)
 
-/* the six small systems of tests/fuzz_checkpoint.c (seeds) */
+/* six small systems, the kinds of tests/fuzz_checkpoint.c's (both models, d = 2 and
+   3, gas-only, periodic, no transient) at a fraction of their size: the seed images
+   are 14-18 KB */
 static int seed_config(int i, couette_dsmc_config *c)
 {
     couette_dsmc_config_default(c);
@@ -53,7 +56,7 @@ static int seed_config(int i, couette_dsmc_config *c)
 static void fuzz_checkpoint(const uint8_t *data, size_t size)
 {
     couette_dsmc_config c;
-    couette_dsmc *sim = 0, *keep = (couette_dsmc *)(void *)&c;   /* any non-null marker */
+    couette_dsmc *sim, *keep = (couette_dsmc *)(void *)&c;   /* any non-null marker */
     unsigned char *img;
     void *mem, *mem2;
     size_t memsize, n;
@@ -84,6 +87,11 @@ static void fuzz_checkpoint(const uint8_t *data, size_t size)
         couette_dsmc_bulk b;
         unsigned char *again;
         FUZZ_CHECK(sim && particles_ok(sim));
+        n = couette_dsmc_checkpoint_size(sim);            /* loaded is the image, bitwise */
+        again = (unsigned char *)malloc(n);
+        FUZZ_CHECK(again && n == size && couette_dsmc_checkpoint_save(sim, again, n) == COUETTE_DSMC_OK);
+        FUZZ_CHECK(memcmp(again, img, size) == 0);
+        free(again);
         couette_dsmc_advance(sim, 3);
         FUZZ_CHECK(particles_ok(sim));
         (void)couette_dsmc_measure(sim, 0.5, &b);

@@ -4,7 +4,7 @@
 # manifests, a points file and a command line). Needs clang with libFuzzer (FUZZCC).
 #   sh tests/fuzz_lib.sh                 make test: each of the four targets for a fixed
 #                                        number of inputs from its seeds (-seed=1; the
-#                                        inputs still differ a little between builds), in a
+#                                        inputs still differ a little between runs), in a
 #                                        temporary folder; closes with "N passed, N failed"
 #   sh tests/fuzz_lib.sh TARGET [SECONDS]   by hand (make fuzz): one target, checkpoint,
 #                                        points, options or manifest, for SECONDS (600)
