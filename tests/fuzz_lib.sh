@@ -30,8 +30,8 @@ build() {
 
 if [ $# -eq 0 ]; then
     if ! printf 'int LLVMFuzzerTestOneInput(const char *d, unsigned long n) { (void)d; (void)n; return 0; }\n' |
-         $FUZZCC -fsanitize=fuzzer -x c -o /dev/null - >/dev/null 2>&1; then
-        echo "fuzz_lib: $FUZZCC cannot build libFuzzer programs: the coverage-guided fuzzing is skipped"
+         $FUZZCC -fsanitize=fuzzer,address,undefined -x c -o /dev/null - >/dev/null 2>&1; then
+        echo "fuzz_lib: $FUZZCC cannot build libFuzzer programs with ASan and UBSan: the coverage-guided fuzzing is skipped"
         echo "0 passed, 0 failed"
         exit 0
     fi
