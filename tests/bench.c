@@ -40,8 +40,8 @@ static void bench_dsmc(double *acc)
         couette_dsmc *sim;
         size_t bytes, bytes0;
         void *mem;
-        long N = sizes[i], k, steps = (long)(4e8 / N);
-        double t, ts, *y, *vx, *vy, *vz, f = 0.999999, dt = 3e-3;
+        long N = sizes[i], steps = (long)(4e8 / N);
+        double t, ts, *a[4], f = 0.999999, dt = 3e-3;
         couette_dsmc_config_default(&c);
         c.N2 = N / 2; c.N1 = N - N / 2;
         c.t_transient = 1e6; c.t_average = 1; c.batches = 2;
@@ -54,28 +54,18 @@ static void bench_dsmc(double *acc)
         couette_dsmc_advance(sim, 50);                        /* leave the initial state */
         BEST_OF(5, 1, { couette_dsmc_advance(sim, steps); }, t);
         t /= (double)steps * N;
-        /* the streaming loop over arrays of the same size and alignment: the stepper's
-           start on 64-byte boundaries, and from malloc's 16-byte alignment the loop's
-           64-byte accesses split cache lines (measured here: 0.65-0.75 against
-           0.35-0.44 ns at 4e5, 1.43-1.82 against 1.16 at 4e6) */
-        {
-            void *a[4] = {0, 0, 0, 0};
-            int q, bad = 0;
-            for (q = 0; q < 4; ++q) bad |= posix_memalign(&a[q], 64, sizeof(double) * N) != 0;
-            y = a[0]; vx = a[1]; vy = a[2]; vz = a[3];
-            if (bad) { free(y); free(vx); free(vy); free(vz); free(mem); return; }
-        }
-        for (k = 0; k < N; ++k) { y[k] = 0; vx[k] = vy[k] = vz[k] = 1e-3 * (k % 7); }
+        /* the streaming loop over arrays of the same size and alignment */
+        if (stream_arrays(a, N)) { free(mem); return; }
         BEST_OF(5, 1, {
             long st;
-            for (st = 0; st < steps; ++st) stream_fn(y, vx, vy, vz, N, f, dt);
+            for (st = 0; st < steps; ++st) stream_fn(a[0], a[1], a[2], a[3], N, f, dt);
         }, ts);
         ts /= (double)steps * N;
-        *acc += y[N / 2];
+        *acc += a[0][N / 2];
         printf("  N = %.0e: %6.2f ns/particle-step = %.2e particle-steps/s;  streaming loop %5.2f ns "
                "(ratio %.1f);  %.1f bytes/particle\n", (double)N, 1e9 * t, 1 / t, 1e9 * ts, t / ts,
                (double)(bytes - bytes0) / (N - 2));
-        free(y); free(vx); free(vy); free(vz);
+        stream_free(a);
         free(mem);
     }
 }

@@ -3,9 +3,12 @@
    particles (argv[1], default 4e5), best of 5 repetitions of 2e8/N steps (or argv[2]
    steps, e.g. for a run under callgrind; 0 for the default), in the transient (no
    sampling) or, with argv[3] = "sampling", in the averaging time (the moments
-   sampled every 10 steps, as in the sweep), or, with argv[3] = "stream", the
+   sampled every 10 steps, as in the sweep); with argv[3] = "stream", the
    benchmarks' streaming loop (tests/bench_stream.h) over four 64-byte aligned arrays
-   of N doubles, as make bench times it. Built against whichever couette_dsmc.h the
+   of N doubles, as make bench times it; with argv[3] = "relax", not a time but the
+   relaxations per particle-step, gas/impurity, over the 500 steps after the first 50
+   (tests/bench_parts.sh: its variants of the header keep a rate of the whole step's
+   size, or none). Built against whichever couette_dsmc.h the
    include path finds first, so that two versions of the header (tests/
    bench_versions.sh), or variants of one (tests/bench_parts.sh), can be timed side
    by side on the same machine. */
@@ -23,23 +26,18 @@
 /* best of 5 of `steps` steps of the streaming loop, ns a particle-step (< 0: no memory) */
 static double stream_ns(long N, long steps)
 {
-    void *a[4] = {0, 0, 0, 0};
-    double *y, *vx, *vy, *vz, best = 1e300;
-    long k;
-    int q, r, bad = 0;
-    for (q = 0; q < 4; ++q) bad |= posix_memalign(&a[q], 64, sizeof(double) * N) != 0;
-    y = a[0]; vx = a[1]; vy = a[2]; vz = a[3];
-    if (bad) { free(y); free(vx); free(vy); free(vz); return -1; }
-    for (k = 0; k < N; ++k) { y[k] = 0; vx[k] = vy[k] = vz[k] = 1e-3 * (k % 7); }
+    double *a[4], best = 1e300;
+    int r;
+    if (stream_arrays(a, N)) return -1;
     for (r = 0; r < 5; ++r) {
         double t = now();
         long st;
-        for (st = 0; st < steps; ++st) stream_fn(y, vx, vy, vz, N, 0.999999, 3e-3);
+        for (st = 0; st < steps; ++st) stream_fn(a[0], a[1], a[2], a[3], N, 0.999999, 3e-3);
         t = now() - t;
         if (t < best) best = t;
     }
-    if (y[N / 2] != y[N / 2]) best = -1;             /* (keeps the loop's results live) */
-    free(y); free(vx); free(vy); free(vz);
+    if (a[0][N / 2] != a[0][N / 2]) best = -1;       /* (keeps the loop's results live) */
+    stream_free(a);
     return 1e9 * best / ((double)steps * N);
 }
 
@@ -51,6 +49,7 @@ int main(int argc, char **argv)
     size_t bytes;
     void *mem;
     double best = 1e300;
+    uint64_t g0, i0, g1, i1;
     int r;
     if (N < 1000) return 2;
     steps = argc > 2 && atol(argv[2]) > 0 ? atol(argv[2]) : (long)(2e8 / N);
@@ -69,6 +68,14 @@ int main(int argc, char **argv)
     mem = malloc(bytes);
     if (!mem || couette_dsmc_init(mem, bytes, &c, 0, 0, &sim) != COUETTE_DSMC_OK) return 1;
     couette_dsmc_advance(sim, 50);                       /* leave the initial state */
+    if (argc > 3 && !strcmp(argv[3], "relax")) {
+        couette_dsmc_collisions(sim, &g0, &i0);
+        couette_dsmc_advance(sim, 500);
+        couette_dsmc_collisions(sim, &g1, &i1);
+        printf("%.4f/%.4f\n", (double)(g1 - g0) / (500.0 * c.N2), (double)(i1 - i0) / (500.0 * c.N1));
+        free(mem);
+        return 0;
+    }
     for (r = 0; r < 5; ++r) {
         double t = now();
         couette_dsmc_advance(sim, steps);

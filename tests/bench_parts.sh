@@ -48,21 +48,17 @@ edit "$T/notally/couette_dsmc.h" "$T/moves/couette_dsmc.h" \
     '    if (!(x > 0)) return 0;' '    if (x == x || !(x == x)) return 0;'
 if [ "$CHECK" = 1 ]; then
     for v in notally moves; do
-        for f in tests/bench_kinetic.c tests/bench_relax_rate.c; do
-            $CC -std=c99 -Wall -Wextra -I"$T/$v" -Itests -fsyntax-only $f
-        done
+        $CC -std=c99 -Wall -Wextra -I"$T/$v" -Itests -fsyntax-only tests/bench_kinetic.c
     done
     echo "bench_parts: the variants build"
     exit 0
 fi
 for v in notally moves; do
     $CC -O3 $NATIVE -std=c99 -I"$T/$v" -Itests -o "$T/b_$v" tests/bench_kinetic.c -lm
-    $CC -O2 $NATIVE -std=c99 -I"$T/$v" -o "$T/r_$v" tests/bench_relax_rate.c -lm
 done
 $CC -O3 $NATIVE -std=c99 -I. -o "$T/b_whole" tests/bench_kinetic.c -lm
-$CC -O2 $NATIVE -std=c99 -I. -o "$T/r_whole" tests/bench_relax_rate.c -lm
 echo "kinetic step by parts, Fig. 3 system, N = $N, ns per particle-step ($CC -O3 $NATIVE)"
-echo "  relaxations per particle-step (gas, impurity): whole $("$T/r_whole" "$N"), no tally $("$T/r_notally" "$N"), moves $("$T/r_moves" "$N")"
+echo "  relaxations per particle-step (gas, impurity): whole $("$T/b_whole" "$N" 0 relax), no tally $("$T/b_notally" "$N" 0 relax), moves $("$T/b_moves" "$N" 0 relax)"
 i=0
 while [ "$i" -lt "$ROUNDS" ]; do
     w=$("$T/b_whole" "$N"); t=$("$T/b_notally" "$N"); m=$("$T/b_moves" "$N"); s=$("$T/b_whole" "$N" 0 stream)

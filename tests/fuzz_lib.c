@@ -31,25 +31,6 @@
         if (!(cond)) { fprintf(stderr, "fuzz_lib: check failed: %s (line %d)\n", #cond, __LINE__); abort(); } \
     } while (0)
 
-/* six small systems, the kinds of tests/fuzz_checkpoint.c's (both models, d = 2 and
-   3, gas-only, periodic, no transient) at a fraction of their size: the seed images
-   are 14-18 KB */
-static int seed_config(int i, couette_dsmc_config *c)
-{
-    couette_dsmc_config_default(c);
-    c->t_transient = 0.06; c->t_average = 0.24; c->batches = 3; c->sample_every = 2; c->seed = 5 + (uint64_t)i;
-    switch (i) {
-    case 0: c->N2 = 30; c->N1 = 20; c->layers = 4; break;
-    case 1: c->d = 2; c->N2 = 27; c->N1 = 15; c->layers = 3; c->mu = 0.5; c->start_sheared = 1; break;
-    case 2: c->N2 = 40; c->N1 = 0; c->layers = 5; c->boundary = COUETTE_DSMC_PERIODIC; c->U = 0; break;
-    case 3: c->model = COUETTE_DSMC_BOLTZMANN; c->N2 = 40; c->N1 = 10; c->layers = 4; c->dt = 0.01; break;
-    case 4: c->model = COUETTE_DSMC_BOLTZMANN; c->N2 = 33; c->N1 = 0; c->layers = 3; c->U = 3; c->dt = 0.01; break;
-    case 5: c->N2 = 15; c->N1 = 4; c->layers = 2; c->t_transient = 0; c->sample_every = 1; break;
-    default: return 0;
-    }
-    return 1;
-}
-
 #ifndef FUZZ_MAKE_SEEDS            /* the targets */
 #include "particles_ok.h"
 
@@ -91,13 +72,10 @@ static void fuzz_checkpoint(const uint8_t *data, size_t size)
         again = (unsigned char *)malloc(n);
         FUZZ_CHECK(again && n == size && couette_dsmc_checkpoint_save(sim, again, n) == COUETTE_DSMC_OK);
         FUZZ_CHECK(memcmp(again, img, size) == 0);
-        free(again);
         couette_dsmc_advance(sim, 3);
         FUZZ_CHECK(particles_ok(sim));
         (void)couette_dsmc_measure(sim, 0.5, &b);
-        n = couette_dsmc_checkpoint_size(sim);
-        again = (unsigned char *)malloc(n);
-        FUZZ_CHECK(again && couette_dsmc_checkpoint_save(sim, again, n) == COUETTE_DSMC_OK);
+        FUZZ_CHECK(couette_dsmc_checkpoint_save(sim, again, n) == COUETTE_DSMC_OK);   /* (same size) */
         FUZZ_CHECK(couette_dsmc_checkpoint_check(again, n, mem2, memsize, msg, sizeof msg) == COUETTE_DSMC_OK);
         free(again);
     }
@@ -160,9 +138,52 @@ static void fuzz_manifest(const uint8_t *data, size_t size)
         FUZZ_CHECK(msg[0] != 0);
     }
 }
-#endif
 
-#ifdef FUZZ_MAKE_SEEDS
+static void (*g_target)(const uint8_t *, size_t);
+
+int LLVMFuzzerInitialize(int *argc, char ***argv);
+int LLVMFuzzerInitialize(int *argc, char ***argv)
+{
+    const char *t = getenv("COUETTE_FUZZ");
+    (void)argc; (void)argv;
+    if (!t) t = "";
+    if (!strcmp(t, "checkpoint")) g_target = fuzz_checkpoint;
+    else if (!strcmp(t, "points")) g_target = fuzz_points;
+    else if (!strcmp(t, "options")) g_target = fuzz_options;
+    else if (!strcmp(t, "manifest")) g_target = fuzz_manifest;
+    else {
+        fprintf(stderr, "fuzz_lib: set COUETTE_FUZZ to checkpoint, points, options or manifest\n");
+        exit(2);
+    }
+    return 0;
+}
+
+int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
+int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
+{
+    g_target(data, size);
+    return 0;
+}
+
+#else                               /* the seed writer */
+/* six small systems, the kinds of tests/fuzz_checkpoint.c's (both models, d = 2 and
+   3, gas-only, periodic, no transient) at a fraction of their size: the seed images
+   are 14-18 KB */
+static void seed_config(int i, couette_dsmc_config *c)
+{
+    couette_dsmc_config_default(c);
+    c->t_transient = 0.06; c->t_average = 0.24; c->batches = 3; c->sample_every = 2; c->seed = 5 + (uint64_t)i;
+    switch (i) {
+    case 0: c->N2 = 30; c->N1 = 20; c->layers = 4; break;
+    case 1: c->d = 2; c->N2 = 27; c->N1 = 15; c->layers = 3; c->mu = 0.5; c->start_sheared = 1; break;
+    case 2: c->N2 = 40; c->N1 = 0; c->layers = 5; c->boundary = COUETTE_DSMC_PERIODIC; c->U = 0; break;
+    case 3: c->model = COUETTE_DSMC_BOLTZMANN; c->N2 = 40; c->N1 = 10; c->layers = 4; c->dt = 0.01; break;
+    case 4: c->model = COUETTE_DSMC_BOLTZMANN; c->N2 = 33; c->N1 = 0; c->layers = 3; c->U = 3; c->dt = 0.01; break;
+    case 5: c->N2 = 15; c->N1 = 4; c->layers = 2; c->t_transient = 0; c->sample_every = 1; break;
+    default: break;
+    }
+}
+
 static int put_file(const char *dir, const char *name, const void *b, size_t n)
 {
     char path[4096];
@@ -221,32 +242,6 @@ int main(int argc, char **argv)
         }
         free(mem);
     }
-    return 0;
-}
-#else
-static void (*g_target)(const uint8_t *, size_t);
-
-int LLVMFuzzerInitialize(int *argc, char ***argv);
-int LLVMFuzzerInitialize(int *argc, char ***argv)
-{
-    const char *t = getenv("COUETTE_FUZZ");
-    (void)argc; (void)argv; (void)seed_config;
-    if (!t) t = "";
-    if (!strcmp(t, "checkpoint")) g_target = fuzz_checkpoint;
-    else if (!strcmp(t, "points")) g_target = fuzz_points;
-    else if (!strcmp(t, "options")) g_target = fuzz_options;
-    else if (!strcmp(t, "manifest")) g_target = fuzz_manifest;
-    else {
-        fprintf(stderr, "fuzz_lib: set COUETTE_FUZZ to checkpoint, points, options or manifest\n");
-        exit(2);
-    }
-    return 0;
-}
-
-int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
-int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
-{
-    g_target(data, size);
     return 0;
 }
 #endif

@@ -15,8 +15,11 @@ set -eu
 cd "$(dirname "$0")/.."
 root=$(pwd)
 FUZZCC=${FUZZCC:-clang}
-maxlen() {
-    case $1 in checkpoint) echo 65536 ;; points) echo 8192 ;; *) echo 4096 ;; esac
+# fuzz TARGET ARGS...: the fuzzer (./fuzz, in the current folder) on TARGET
+fuzz() {
+    t=$1; shift
+    case $t in checkpoint) len=65536 ;; points) len=8192 ;; *) len=4096 ;; esac
+    COUETTE_FUZZ=$t ./fuzz -max_len="$len" -timeout=20 -rss_limit_mb=4096 -print_final_stats=1 "$@"
 }
 # build DIR: DIR/fuzz (the fuzzer) and DIR/seeds/TARGET/ (its seeds); 1 if the compiler
 # cannot build a libFuzzer program
@@ -42,8 +45,7 @@ if [ $# -eq 0 ]; then
     for t in checkpoint:50000 points:200000 options:200000 manifest:200000; do
         name=${t%%:*}; runs=${t##*:}
         mkdir "$T/corpus-$name"
-        if (cd "$T" && COUETTE_FUZZ=$name ./fuzz -runs="$runs" -seed=1 -max_len="$(maxlen "$name")" -timeout=20 \
-                -rss_limit_mb=4096 -print_final_stats=1 "corpus-$name" "seeds/$name" >"log-$name" 2>&1); then
+        if (cd "$T" && fuzz "$name" -runs="$runs" -seed=1 "corpus-$name" "seeds/$name" >"log-$name" 2>&1); then
             echo "  $name: $runs inputs, $(sed -n 's/^stat::new_units_added: *//p' "$T/log-$name") new in the corpus, no crash, no failed check"
             pass=$((pass + 1))
         else
@@ -68,8 +70,7 @@ mkdir -p "$O/$name"
 build "$O" || { echo "fuzz_lib.sh: cannot build tests/fuzz_lib.c with $FUZZCC -fsanitize=fuzzer" >&2; exit 2; }
 echo "fuzzing $name for $SECS s (corpus build/fuzz/$name, seeds build/fuzz/seeds/$name)"
 cd "$O"
-if COUETTE_FUZZ=$name ./fuzz -max_total_time="$SECS" -max_len="$(maxlen "$name")" -timeout=20 -rss_limit_mb=4096 \
-       -print_final_stats=1 "$name" "seeds/$name" >"fuzz-$name.log" 2>&1; then
+if fuzz "$name" -max_total_time="$SECS" "$name" "seeds/$name" >"fuzz-$name.log" 2>&1; then
     tail -n 6 "fuzz-$name.log"
     echo "fuzz_lib.sh: $name: no crash, no failed check in $SECS s"
 else
