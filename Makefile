@@ -124,7 +124,7 @@ $(B)/fuzz_checkpoint: tests/fuzz_checkpoint.c tests/check.h tests/particles_ok.h
 $(B)/couette-sim-tsan: examples/simulate.c $(HDR) $(DHDR) | $(B)
 	$(CC) -O1 -g -fsanitize=thread -std=c99 $(WARN) -pthread -o $@ $< $(LDLIBS)
 # hostile points files: the --sweep line parser (examples/simulate.c without its main)
-$(B)/fuzz_points: tests/fuzz_points.c examples/simulate.c $(HDR) $(DHDR) | $(B)
+$(B)/fuzz_points: tests/fuzz_points.c tests/points_ok.h examples/simulate.c $(HDR) $(DHDR) | $(B)
 	$(CC) $(SAN) -fsanitize=float-cast-overflow -std=c99 $(WARN) -pthread -o $@ $< $(LDLIBS)
 $(B)/test_dsmc_c11_quick: $(B)/test_dsmc_c11
 	printf '#!/bin/sh\nexec %s quick\n' "$$(pwd)/$<" > $@ && chmod +x $@
@@ -142,7 +142,7 @@ $(B)/bench_syntax.ok: $(BENCHSRC) tests/bench_baseline.h tests/bench_clock.h tes
 	touch $@
 # tests/fuzz_lib.c (libFuzzer, built by tests/fuzz_lib.sh with clang): its targets and
 # its seed writer compiled by $(CC) too, warnings as errors
-$(B)/fuzz_lib_syntax.ok: tests/fuzz_lib.c tests/particles_ok.h examples/simulate.c $(HDR) $(DHDR) | $(B)
+$(B)/fuzz_lib_syntax.ok: tests/fuzz_lib.c tests/particles_ok.h tests/points_ok.h examples/simulate.c $(HDR) $(DHDR) | $(B)
 	@for d in "" -DFUZZ_MAKE_SEEDS; do \
 	    echo "$(CC) -O1 -std=c99 $(WARN) $$d -pthread -c tests/fuzz_lib.c"; \
 	    $(CC) -O1 -std=c99 $(WARN) $$d -pthread -c -o /dev/null tests/fuzz_lib.c || exit 1; done

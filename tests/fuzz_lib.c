@@ -14,8 +14,11 @@
      options     the input is a command line, its words separated by NUL bytes;
      manifest    the input is a replica-set manifest (couette-sim --replicas), its
                  checksum recomputed likewise.
-   An accepted points file, command line or manifest must give configurations that
-   couette_dsmc_config_check accepts. Built with -DFUZZ_MAKE_SEEDS (and without
+   An accepted points file must give sane points (tests/points_ok.h: configurations
+   couette_dsmc_config_check accepts, with error bars, no file names of their own),
+   with safe names unique ignoring case, and a refused one a printable reason that
+   names the file (and the line, if any); an accepted command line or manifest must
+   give configurations that couette_dsmc_config_check accepts. Built with -DFUZZ_MAKE_SEEDS (and without
    -fsanitize=fuzzer) this file is instead the seed writer: fuzz_lib_seeds DIR. */
 #define COUETTE_SIM_NO_MAIN
 #include "../examples/simulate.c"
@@ -33,6 +36,7 @@
 
 #ifndef FUZZ_MAKE_SEEDS            /* the targets */
 #include "particles_ok.h"
+#include "points_ok.h"
 
 static void fuzz_checkpoint(const uint8_t *data, size_t size)
 {
@@ -85,13 +89,22 @@ static void fuzz_checkpoint(const uint8_t *data, size_t size)
 static void fuzz_points(const uint8_t *data, size_t size)
 {
     point *p = 0;
-    int np = 0, i;
-    char msg[512];
+    int np = 0, i, j, bad_line;
+    char msg[512], why[256];
     msg[0] = 0;
     if (parse_points((const char *)data, size, "f.txt", &p, &np, msg, sizeof msg) == 0) {
-        for (i = 0; i < np; ++i) FUZZ_CHECK(couette_dsmc_config_check(&p[i].o.c, msg, sizeof msg) == COUETTE_DSMC_OK);
-    } else {
-        FUZZ_CHECK(msg[0] != 0);
+        FUZZ_CHECK(np >= 1 && np <= POINTS_MAX);
+        for (i = 0; i < np; ++i) {
+            if (!point_sane(&p[i].o, why, sizeof why)) {
+                fprintf(stderr, "fuzz_lib: accepted point %d (line %d): %s\n", i, p[i].line, why);
+                FUZZ_CHECK(!"an accepted point is sane");
+            }
+            FUZZ_CHECK(name_ok(p[i].o.name));
+            for (j = 0; j < i && np <= 200; ++j) FUZZ_CHECK(name_cmp(p[j].o.name, p[i].o.name) != 0);
+        }
+    } else {                          /* a printable reason that names the file (and the line) */
+        FUZZ_CHECK(printable(msg) && !strncmp(msg, "f.txt:", 6));
+        FUZZ_CHECK(sscanf(msg, "f.txt:%d:", &bad_line) != 1 || bad_line >= 1);
     }
     free(p);
 }

@@ -12,6 +12,7 @@
    Closes with "N passed, N failed". */
 #define COUETTE_SIM_NO_MAIN
 #include "../examples/simulate.c"
+#include "points_ok.h"
 
 static int pass, fail;
 #define CHECK(cond, ...)                                                   \
@@ -23,26 +24,6 @@ static int pass, fail;
 static couette_xoshiro256 rng;
 static uint64_t rnd(void) { uint64_t x; couette_xoshiro256_fill(&rng, &x, 1); return x; }
 static size_t pick(size_t n) { return (size_t)(rnd() % n); }
-
-static int printable(const char *s)
-{
-    for (; *s; ++s)
-        if ((unsigned char)*s < 32 || (unsigned char)*s >= 127) return 0;
-    return 1;
-}
-
-/* what every accepted point must satisfy */
-static int point_sane(const options *o, char *why, size_t n)
-{
-    char cm[200];
-    if (couette_dsmc_config_check(&o->c, cm, sizeof cm) != COUETTE_DSMC_OK) return snprintf(why, n, "config: %s", cm), 0;
-    if (o->c.batches < 2 || !(o->c.t_average > 0)) return snprintf(why, n, "no error bars"), 0;
-    if (o->replicas < 1 || o->replicas > MAX_REPLICAS) return snprintf(why, n, "replicas %d", o->replicas), 0;
-    if (o->profiles || o->ckpt || o->resume || o->sweep || o->out || o->nsnap || o->threads || o->help)
-        return snprintf(why, n, "a file name, threads or help from a points line"), 0;
-    if (!(o->bulk > 0 && o->bulk <= 1) || !(o->every > 0) || o->macro < 1) return snprintf(why, n, "bulk/every/macro"), 0;
-    return 1;
-}
 
 static int line_ok(const char *text, char *msg, size_t n)
 {
