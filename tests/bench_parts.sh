@@ -8,6 +8,10 @@
 #             rate stays of the same size, printed), the moves and relaxations as usual;
 #   moves     no tally and no relaxations (every hazard zero): the wide moves, the
 #             walls and the per-step overhead alone;
+#   no fields the moves without reading the layers' fields (the wide groups' drag
+#             f = 1, g = 0, no hazards summed): what the moves cost beyond their lookups
+#             (a floor for any step that drags by layer; the dynamics change a little:
+#             no cooling between the walls);
 #   stream    the streaming loop over four arrays of N doubles (tests/bench_stream.h).
 # Measurement variants only (made here with sed, not a mode of the library):
 #   sh tests/bench_parts.sh [N] [ROUNDS]      ns per particle-step, each round and best
@@ -36,8 +40,8 @@ edit() {
         shift 2
     done
 }
-mkdir "$T/notally" "$T/moves"
-cp couette.h "$T/notally/"; cp couette.h "$T/moves/"
+mkdir "$T/notally" "$T/moves" "$T/nofields"
+cp couette.h "$T/notally/"; cp couette.h "$T/moves/"; cp couette.h "$T/nofields/"
 ONE='!(s->step & 255)'
 edit couette_dsmc.h "$T/notally/couette_dsmc.h" \
     '    COUETTE_DSMC_MEMSET(P.acc, 0,' "    if ($ONE) COUETTE_DSMC_MEMSET(P.acc, 0," \
@@ -46,14 +50,20 @@ edit couette_dsmc.h "$T/notally/couette_dsmc.h" \
     '    couette_dsmc__fold(P.acc, M, COUETTE_DSMC__ACC);' "    if ($ONE) couette_dsmc__fold(P.acc, M, COUETTE_DSMC__ACC);"
 edit "$T/notally/couette_dsmc.h" "$T/moves/couette_dsmc.h" \
     '    if (!(x > 0)) return 0;' '    if (x == x || !(x == x)) return 0;'
+edit "$T/moves/couette_dsmc.h" "$T/nofields/couette_dsmc.h" \
+    '            r[i] = _mm512_insertf64x4(_mm512_castpd256_pd512(_mm256_loadu_pd(&a->f)), _mm256_loadu_pd(&b->f), 1);' \
+    '            r[i] = _mm512_set_pd(0, 0, 0, 1, 0, 0, 0, 1); (void)a; (void)b;' \
+    '            hz += a->lam + b->lam;' '            ;' \
+    '            r[i] = _mm256_loadu_pd(&a->f);' '            r[i] = _mm256_set_pd(0, 0, 0, 1); (void)a;' \
+    '            hz += a->lam;' '            ;'
 if [ "$CHECK" = 1 ]; then
-    for v in notally moves; do
-        $CC -std=c99 -Wall -Wextra -I"$T/$v" -Itests -fsyntax-only tests/bench_kinetic.c
+    for v in notally moves nofields; do
+        $CC -std=c99 $NATIVE -Wall -Wextra -Werror -I"$T/$v" -Itests -fsyntax-only tests/bench_kinetic.c
     done
     echo "bench_parts: the variants build"
     exit 0
 fi
-for v in notally moves; do
+for v in notally moves nofields; do
     $CC -O3 $NATIVE -std=c99 -I"$T/$v" -Itests -o "$T/b_$v" tests/bench_kinetic.c -lm
 done
 $CC -O3 $NATIVE -std=c99 -I. -o "$T/b_whole" tests/bench_kinetic.c -lm
@@ -61,11 +71,12 @@ echo "kinetic step by parts, Fig. 3 system, N = $N, ns per particle-step ($CC -O
 echo "  relaxations per particle-step (gas, impurity): whole $("$T/b_whole" "$N" 0 relax), no tally $("$T/b_notally" "$N" 0 relax), moves $("$T/b_moves" "$N" 0 relax)"
 i=0
 while [ "$i" -lt "$ROUNDS" ]; do
-    w=$("$T/b_whole" "$N"); t=$("$T/b_notally" "$N"); m=$("$T/b_moves" "$N"); s=$("$T/b_whole" "$N" 0 stream)
-    echo "  whole $w   no tally $t   moves $m   stream $s"
-    echo "$w $t $m $s" >>"$T/all"
+    w=$("$T/b_whole" "$N"); t=$("$T/b_notally" "$N"); m=$("$T/b_moves" "$N"); f=$("$T/b_nofields" "$N")
+    s=$("$T/b_whole" "$N" 0 stream)
+    echo "  whole $w   no tally $t   moves $m   no fields $f   stream $s"
+    echo "$w $t $m $f $s" >>"$T/all"
     i=$((i + 1))
 done
-awk 'NR == 1 { for (j = 1; j <= 4; ++j) b[j] = $j } { for (j = 1; j <= 4; ++j) if ($j < b[j]) b[j] = $j }
-    END { printf "  best: whole %.3f (%.1f x stream), no tally %.3f (%.1f x), moves %.3f (%.1f x), stream %.3f\n",
-          b[1], b[1] / b[4], b[2], b[2] / b[4], b[3], b[3] / b[4], b[4] }' "$T/all"
+awk 'NR == 1 { for (j = 1; j <= 5; ++j) b[j] = $j } { for (j = 1; j <= 5; ++j) if ($j < b[j]) b[j] = $j }
+    END { printf "  best: whole %.3f (%.1f x stream), no tally %.3f (%.1f x), moves %.3f (%.1f x), no fields %.3f (%.1f x), stream %.3f\n",
+          b[1], b[1] / b[5], b[2], b[2] / b[5], b[3], b[3] / b[5], b[4], b[4] / b[5], b[5] }' "$T/all"
