@@ -18,7 +18,8 @@
    couette_dsmc_config_check accepts, with error bars, no file names of their own),
    with safe names unique ignoring case, and a refused one a printable reason that
    names the file (and the line, if any); an accepted command line or manifest must
-   give configurations that couette_dsmc_config_check accepts. Built with -DFUZZ_MAKE_SEEDS (and without
+   give configurations that couette_dsmc_config_check accepts, a refused one a
+   printable reason. Built with -DFUZZ_MAKE_SEEDS (and without
    -fsanitize=fuzzer) this file is instead the seed writer: fuzz_lib_seeds DIR. */
 #define COUETTE_SIM_NO_MAIN
 #include "../examples/simulate.c"
@@ -127,7 +128,7 @@ static void fuzz_options(const uint8_t *data, size_t size)
     msg[0] = 0;
     st = parse_options(argc, argv, FROM_CLI, &o, msg, sizeof msg);     /* as main does */
     if (!st && !o.help) st = options_finish(&o, FROM_CLI, msg, sizeof msg);
-    if (st) FUZZ_CHECK(msg[0] != 0);
+    if (st) FUZZ_CHECK(msg[0] != 0 && printable(msg));   /* (main prints it to stderr) */
     else if (!o.help && !o.resume && !o.sweep)   /* (a resumed run's configuration is its
                                                     checkpoint's, a sweep's its points') */
         FUZZ_CHECK(couette_dsmc_config_check(&o.c, msg, sizeof msg) == COUETTE_DSMC_OK);
@@ -148,7 +149,7 @@ static void fuzz_manifest(const uint8_t *data, size_t size)
         FUZZ_CHECK(R >= 1 && R <= MAX_REPLICAS);
         FUZZ_CHECK(couette_dsmc_config_check(&c, msg, sizeof msg) == COUETTE_DSMC_OK);
     } else {
-        FUZZ_CHECK(msg[0] != 0);
+        FUZZ_CHECK(msg[0] != 0 && printable(msg));
     }
 }
 
