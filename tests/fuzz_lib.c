@@ -6,10 +6,10 @@
    The target is chosen by the environment variable COUETTE_FUZZ:
      checkpoint  the input is an image whose last 8 bytes are replaced by the checksum
                  of the rest (a checksum is no key), then checked and loaded: check and
-                 load must agree, a refusal must leave *sim alone and say why; an
-                 accepted state must save the image back bitwise, advance, measure,
-                 keep its particles finite and inside the walls, and save an image
-                 that validates again;
+                 load must agree, a refusal must leave *sim alone and say why (in
+                 printable text); an accepted state must save the image back bitwise,
+                 advance, measure, keep its particles finite and inside the walls, and
+                 save an image that validates again;
      points      the input is a --sweep points file for couette-sim's parser;
      options     the input is a command line, its words separated by NUL bytes;
      manifest    the input is a replica-set manifest (couette-sim --replicas), its
@@ -63,7 +63,7 @@ static void fuzz_checkpoint(const uint8_t *data, size_t size)
     FUZZ_CHECK(mem && mem2);
     msg[0] = 0;
     st_check = couette_dsmc_checkpoint_check(img, size, mem2, memsize, msg, sizeof msg);
-    FUZZ_CHECK(st_check == COUETTE_DSMC_OK || msg[0] != 0);
+    FUZZ_CHECK(st_check == COUETTE_DSMC_OK || (msg[0] != 0 && printable(msg)));
     sim = keep;
     st_load = couette_dsmc_checkpoint_load(img, size, mem, memsize, 0, 0, &sim);
     FUZZ_CHECK(st_load == st_check);

@@ -2,8 +2,9 @@
    tests/fuzz_lib.c): every accepted point a configuration couette_dsmc_config_check
    accepts, with error bars (batches >= 2, t_average > 0), a replica count in range,
    no file names, thread counts or help of its own, and bulk/every/macro in range; and
-   every refusal message printable. Needs examples/simulate.c (COUETTE_SIM_NO_MAIN)
-   and <stdio.h> included before it. */
+   every refusal message printable (printable(), which fuzz_lib.c's other targets
+   apply to their refusals too). Needs examples/simulate.c (COUETTE_SIM_NO_MAIN) and
+   <stdio.h> included before it. */
 #ifndef COUETTE_TESTS_POINTS_OK_H
 #define COUETTE_TESTS_POINTS_OK_H
 
