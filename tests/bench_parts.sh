@@ -10,8 +10,8 @@
 #             walls and the per-step overhead alone;
 #   no fields the moves without reading the layers' fields (the wide groups' drag
 #             f = 1, g = 0, no hazards summed): what the moves cost beyond their lookups
-#             (a floor for any step that drags by layer; the dynamics change a little:
-#             no cooling between the walls);
+#             (a floor for any step that drags by layer; the dynamics change: no drag,
+#             so no cooling, between the walls);
 #   stream    the streaming loop over four arrays of N doubles (tests/bench_stream.h).
 # Measurement variants only (made here with sed, not a mode of the library):
 #   sh tests/bench_parts.sh [N] [ROUNDS]      ns per particle-step, each round and best
