@@ -2267,6 +2267,17 @@ typedef struct {
     int neval;
 } couette__gasctx;
 
+/* a context for a^2 = target a2 (0 for couette_a_min); the last evaluation is, until
+   the first, g0 (gamma = 0, couette__gas_at_zero) */
+static void couette__gasctx_init(couette__gasctx *c, int d, double zeta, double a2, const couette_options *opt,
+                                 const couette__gasgam *g0)
+{
+    c->d = d; c->zeta = zeta; c->a2 = a2; c->neval = 0;
+    c->fine = couette__opts(opt);
+    c->coarse = c->fine; c->coarse.max_levels = 0;
+    c->g = *g0;
+}
+
 /* Evaluates the state at gamma; returns 1 if it is a point of the branch's domain
    (integrals evaluated, D > 0, and on the continued side a positive slope), 0 if not.
    f = a^2(gamma) - a2, s = its slope. */
@@ -2363,10 +2374,8 @@ static int couette__gas_solve(int d, double alpha22, double a, const couette_opt
     double lo, hi, tolx, ftol = 16.0 * DBL_EPSILON * (a2 + ath2);
     int cont, k, st = COUETTE_OK, found = 0;
 
-    c.d = d; c.zeta = zeta; c.a2 = a2; c.neval = 0;
-    c.fine = couette__opts(opt);
-    c.coarse = c.fine; c.coarse.max_levels = 0;
     couette__gas_at_zero(d, zeta, &g0s);
+    couette__gasctx_init(&c, d, zeta, a2, opt, &g0s);
     f0 = ath2 - a2;                                  /* f(0) = a_th^2 - a^2, exact */
     *neval = 0;
     if (f0 == 0.0) { *out = g0s; return COUETTE_OK; }
@@ -2876,13 +2885,12 @@ COUETTE_DEF int couette_a_min(int d, double alpha22, double *a_min, double *gamm
     couette__gasctx c;
     couette__gasgam g0;
     couette_root root;
-    double gk, gp = 0.0, f, s, gm;
+    double gk, gp = 0.0, f, s, gm, zeta = 0.5 * (1.0 - alpha22);
     int k, st;
     if (!a_min || !gamma_min || couette__check_gas_args(d, alpha22)) return COUETTE_EDOMAIN;
-    c.d = d; c.zeta = 0.5 * (1.0 - alpha22); c.a2 = 0.0; c.neval = 0;
-    c.fine = couette__opts(0); c.coarse = c.fine; c.coarse.max_levels = 0;
-    if (c.zeta == 0.0) { *a_min = 0.0; *gamma_min = 0.0; return COUETTE_OK; }
-    couette__gas_at_zero(d, c.zeta, &g0);
+    if (zeta == 0.0) { *a_min = 0.0; *gamma_min = 0.0; return COUETTE_OK; }
+    couette__gas_at_zero(d, zeta, &g0);
+    couette__gasctx_init(&c, d, zeta, 0.0, 0, &g0);
     gk = 0.5 * g0.N / g0.A;
     for (k = 0; k < 200; ++k, gp = gk, gk *= 1.25) {
         int on = couette__gas_point(&c, gk, 1, &f, &s);     /* f = a^2 (c.a2 = 0) */

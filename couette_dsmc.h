@@ -472,8 +472,11 @@ struct couette_dsmc {
     void *fill_state;
 };
 
-#define COUETTE_DSMC__PTR(s, off, type) ((type *)((char *)(s) + (off)))
-#define COUETTE_DSMC__CPTR(s, off, type) ((const type *)((const char *)(s) + (off)))
+/* the array at byte offset off of the state (offsets are multiples of ALIGN; the cast
+   goes through void *, as from malloc, not straight from char *, which cppcheck's
+   invalidPointerCast flags) */
+#define COUETTE_DSMC__PTR(s, off, type) ((type *)(void *)((char *)(s) + (off)))
+#define COUETTE_DSMC__CPTR(s, off, type) ((const type *)(const void *)((const char *)(s) + (off)))
 
 COUETTE_DSMC_DEF const char *couette_dsmc_strerror(int status)
 {

@@ -222,7 +222,7 @@ static int failf(char *msg, size_t len, const char *fmt, ...)
 static const char *shown(const char *v, char *b, size_t n)
 {
     size_t i = 0, max = n > 44 ? 40 : (n > 4 ? n - 4 : 0);
-    for (; v[i] && i < max; ++i) {
+    for (; i < max && v[i]; ++i) {
         unsigned char ch = (unsigned char)v[i];
         b[i] = ch >= 32 && ch < 127 ? (char)ch : '?';
     }
