@@ -17,9 +17,10 @@
    An accepted points file must give sane points (tests/points_ok.h: configurations
    couette_dsmc_config_check accepts, with error bars, no file names of their own),
    with safe names unique ignoring case, and a refused one a printable reason that
-   names the file (and the line, if any); an accepted command line or manifest must
-   give configurations that couette_dsmc_config_check accepts, a refused one a
-   printable reason. Built with -DFUZZ_MAKE_SEEDS (and without
+   names the file (and the line, if any); an accepted command line must give a sane
+   run (points_ok.h's run_sane: a valid configuration with error bars, replicas and
+   bulk/every/macro in range), an accepted manifest a configuration that
+   couette_dsmc_config_check accepts, a refused one of either a printable reason. Built with -DFUZZ_MAKE_SEEDS (and without
    -fsanitize=fuzzer) this file is instead the seed writer: fuzz_lib_seeds DIR. */
 #define COUETTE_SIM_NO_MAIN
 #include "../examples/simulate.c"
@@ -129,9 +130,14 @@ static void fuzz_options(const uint8_t *data, size_t size)
     st = parse_options(argc, argv, FROM_CLI, &o, msg, sizeof msg);     /* as main does */
     if (!st && !o.help) st = options_finish(&o, FROM_CLI, msg, sizeof msg);
     if (st) FUZZ_CHECK(msg[0] != 0 && printable(msg));   /* (main prints it to stderr) */
-    else if (!o.help && !o.resume && !o.sweep)   /* (a resumed run's configuration is its
-                                                    checkpoint's, a sweep's its points') */
-        FUZZ_CHECK(couette_dsmc_config_check(&o.c, msg, sizeof msg) == COUETTE_DSMC_OK);
+    else if (!o.help && !o.resume && !o.sweep) {  /* (a resumed run's configuration is its
+                                                     checkpoint's, a sweep's its points') */
+        char why[256];
+        if (!run_sane(&o, why, sizeof why)) {
+            fprintf(stderr, "fuzz_lib: accepted command line: %s\n", why);
+            FUZZ_CHECK(!"an accepted command line is sane");
+        }
+    }
     free(text);
 }
 
