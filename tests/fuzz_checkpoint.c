@@ -112,7 +112,6 @@ static couette_dsmc *make(const couette_dsmc_config *c, void **mem)
     return s;
 }
 
-
 /* Every state of each base run validates and loads to bitwise its image; the images
    of the snapshots are kept; a run resumed from the middle one ends bitwise where
    the uninterrupted run does. */

@@ -11,6 +11,9 @@
 #                                        on one core; the corpus stays in build/fuzz/TARGET
 #                                        for the next run, an input that crashed or
 #                                        failed a check in build/fuzz/ (crash-*)
+#   sh tests/fuzz_lib.sh probe           exit status 0 if FUZZCC can build libFuzzer
+#                                        programs with ASan and UBSan (.ci/run: whether
+#                                        to install clang's runtime package)
 set -eu
 cd "$(dirname "$0")/.."
 root=$(pwd)
@@ -20,6 +23,11 @@ fuzz() {
     t=$1; shift
     case $t in checkpoint) len=65536 ;; points) len=8192 ;; *) len=4096 ;; esac
     COUETTE_FUZZ=$t ./fuzz -max_len="$len" -timeout=20 -rss_limit_mb=4096 -print_final_stats=1 "$@"
+}
+# can_fuzz: whether the compiler builds a libFuzzer program with the fuzzer's sanitizers
+can_fuzz() {
+    printf 'int LLVMFuzzerTestOneInput(const char *d, unsigned long n) { (void)d; (void)n; return 0; }\n' |
+        $FUZZCC -fsanitize=fuzzer,address,undefined -x c -o /dev/null - >/dev/null 2>&1
 }
 # build DIR: DIR/fuzz (the fuzzer) and DIR/seeds/TARGET/ (its seeds); 1 if the compiler
 # cannot build a libFuzzer program
@@ -31,9 +39,9 @@ build() {
         -pthread -o "$1/fuzz" tests/fuzz_lib.c -lm || return 1
 }
 
+[ "${1:-}" = probe ] && { can_fuzz; exit; }
 if [ $# -eq 0 ]; then
-    if ! printf 'int LLVMFuzzerTestOneInput(const char *d, unsigned long n) { (void)d; (void)n; return 0; }\n' |
-         $FUZZCC -fsanitize=fuzzer,address,undefined -x c -o /dev/null - >/dev/null 2>&1; then
+    if ! can_fuzz; then
         echo "fuzz_lib: $FUZZCC cannot build libFuzzer programs with ASan and UBSan: the coverage-guided fuzzing is skipped"
         echo "0 passed, 0 failed"
         exit 0
