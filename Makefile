@@ -134,7 +134,7 @@ $(B)/test_dsmc_sanitize_quick: $(B)/test_dsmc_sanitize
 # the measuring programs, which make test does not run: compiled (not linked), warnings as
 # errors, portable and for this CPU, so that they do not rot between benchmarks
 BENCHSRC := tests/bench.c tests/bench_sorted.c tests/bench_kinetic.c tests/sparta/rate.c
-$(B)/bench_syntax.ok: $(BENCHSRC) tests/bench_baseline.h tests/bench_clock.h tests/bench_stream.h tests/bench_parts.sh $(HDR) $(DHDR) | $(B)
+$(B)/bench_syntax.ok: $(BENCHSRC) tests/bench_baseline.h tests/bench_clock.h tests/bench_stream.h tests/bench_parts.sh tests/bench_crossers.h $(HDR) $(DHDR) | $(B)
 	@for f in $(BENCHSRC); do for arch in "" "$(NATIVE)"; do \
 	    echo "$(CC) -O2 $$arch -std=c99 $(WARN) -c $$f"; \
 	    $(CC) -O2 $$arch -std=c99 $(WARN) -I. -c -o /dev/null $$f || exit 1; done; done

@@ -8,7 +8,10 @@
    of N doubles, as make bench times it; with argv[3] = "relax", not a time but the
    relaxations per particle-step, gas/impurity, over the 500 steps after the first 50
    (tests/bench_parts.sh: its variants of the header keep a rate of the whole step's
-   size, or none). Built against whichever couette_dsmc.h the
+   size, or none); with argv[3] = "cross", the fraction of the particles whose layer
+   changes in a step, gas/impurity, over 100 steps from the middle of the timed ones
+   (the gas heats up over them; the work of an incremental tally: tests/
+   bench_crossers.h). Built against whichever couette_dsmc.h the
    include path finds first, so that two versions of the header (tests/
    bench_versions.sh), or variants of one (tests/bench_parts.sh), can be timed side
    by side on the same machine. */
@@ -41,6 +44,28 @@ static double stream_ns(long N, long steps)
     return 1e9 * best / ((double)steps * N);
 }
 
+/* the fraction of species sp's particles whose layer changes in a step, over `steps`
+   steps (< 0: no memory) */
+static double crossing(couette_dsmc *sim, int sp, long steps)
+{
+    const couette_dsmc_config *c = couette_dsmc_get_config(sim);
+    couette_dsmc_particles p;
+    double dy = c->L / c->layers, moved = 0;
+    long st, k, n;
+    int *J;
+    couette_dsmc_get_particles(sim, sp, &p);
+    n = p.n;
+    J = (int *)malloc((size_t)n * sizeof *J + 1);
+    if (!J) return -1;
+    for (st = 0; st < steps; ++st) {
+        for (k = 0; k < n; ++k) J[k] = (int)((p.y[k] + 0.5 * c->L) / dy);
+        couette_dsmc_advance(sim, 1);
+        for (k = 0; k < n; ++k) moved += J[k] != (int)((p.y[k] + 0.5 * c->L) / dy);
+    }
+    free(J);
+    return moved / ((double)steps * n);
+}
+
 int main(int argc, char **argv)
 {
     long N = argc > 1 ? atol(argv[1]) : 400000, steps;
@@ -68,6 +93,12 @@ int main(int argc, char **argv)
     mem = malloc(bytes);
     if (!mem || couette_dsmc_init(mem, bytes, &c, 0, 0, &sim) != COUETTE_DSMC_OK) return 1;
     couette_dsmc_advance(sim, 50);                       /* leave the initial state */
+    if (argc > 3 && !strcmp(argv[3], "cross")) {
+        couette_dsmc_advance(sim, 5 * steps / 2);
+        printf("%.4f/%.4f\n", crossing(sim, 2, 100), crossing(sim, 1, 100));
+        free(mem);
+        return 0;
+    }
     if (argc > 3 && !strcmp(argv[3], "relax")) {
         couette_dsmc_collisions(sim, &g0, &i0);
         couette_dsmc_advance(sim, 500);

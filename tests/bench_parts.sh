@@ -8,6 +8,9 @@
 #             rate stays of the same size, printed), the moves and relaxations as usual;
 #   moves     no tally and no relaxations (every hazard zero): the wide moves, the
 #             walls and the per-step overhead alone;
+#   crossers  the no-tally copy doing, on its untallied steps, the per-particle work of
+#             an incremental tally instead (tests/bench_crossers.h: only the particles
+#             whose layer changed move their rows, into a scratch array);
 #   no fields the moves without reading the layers' fields (the wide groups' drag
 #             f = 1, g = 0, no hazards summed): what the moves cost beyond their lookups
 #             (a floor for any step that drags by layer; the dynamics change: no drag,
@@ -40,14 +43,18 @@ edit() {
         shift 2
     done
 }
-mkdir "$T/notally" "$T/moves" "$T/nofields"
-cp couette.h "$T/notally/"; cp couette.h "$T/moves/"; cp couette.h "$T/nofields/"
+mkdir "$T/notally" "$T/crossers" "$T/moves" "$T/nofields"
+for v in notally crossers moves nofields; do cp couette.h "$T/$v/"; done
 ONE='!(s->step & 255)'
 edit couette_dsmc.h "$T/notally/couette_dsmc.h" \
     '    COUETTE_DSMC_MEMSET(P.acc, 0,' "    if ($ONE) COUETTE_DSMC_MEMSET(P.acc, 0," \
     '        if (b > 0) couette_dsmc__tally(' "        if ($ONE && b > 0) couette_dsmc__tally(" \
     '    if (n > 0) couette_dsmc__tally(' "    if ($ONE && n > 0) couette_dsmc__tally(" \
     '    couette_dsmc__fold(P.acc, M, COUETTE_DSMC__ACC);' "    if ($ONE) couette_dsmc__fold(P.acc, M, COUETTE_DSMC__ACC);"
+edit "$T/notally/couette_dsmc.h" "$T/crossers/couette_dsmc.h" \
+    "        if ($ONE && b > 0) couette_dsmc__tally(" "        if (b > 0) couette_dsmc__tally_x(!($ONE), " \
+    "    if ($ONE && n > 0) couette_dsmc__tally(" "    if (n > 0) couette_dsmc__tally_x(!($ONE), " \
+    "/* the loop's context for species sp" "#include \"bench_crossers.h\" /* the loop's context for species sp"
 edit "$T/notally/couette_dsmc.h" "$T/moves/couette_dsmc.h" \
     '    if (!(x > 0)) return 0;' '    if (x == x || !(x == x)) return 0;'
 edit "$T/moves/couette_dsmc.h" "$T/nofields/couette_dsmc.h" \
@@ -57,26 +64,27 @@ edit "$T/moves/couette_dsmc.h" "$T/nofields/couette_dsmc.h" \
     '            r[i] = _mm256_loadu_pd(&a->f);' '            r[i] = _mm256_set_pd(0, 0, 0, 1); (void)a;' \
     '            hz += a->lam;' '            ;'
 if [ "$CHECK" = 1 ]; then
-    for v in notally moves nofields; do
+    for v in notally crossers moves nofields; do
         $CC -std=c99 $NATIVE -Wall -Wextra -Werror -I"$T/$v" -Itests -fsyntax-only tests/bench_kinetic.c
     done
     echo "bench_parts: the variants build"
     exit 0
 fi
-for v in notally moves nofields; do
+for v in notally crossers moves nofields; do
     $CC -O3 $NATIVE -std=c99 -I"$T/$v" -Itests -o "$T/b_$v" tests/bench_kinetic.c -lm
 done
 $CC -O3 $NATIVE -std=c99 -I. -o "$T/b_whole" tests/bench_kinetic.c -lm
 echo "kinetic step by parts, Fig. 3 system, N = $N, ns per particle-step ($CC -O3 $NATIVE)"
 echo "  relaxations per particle-step (gas, impurity): whole $("$T/b_whole" "$N" 0 relax), no tally $("$T/b_notally" "$N" 0 relax), moves $("$T/b_moves" "$N" 0 relax)"
+echo "  particles changing layer a step (gas, impurity): $("$T/b_whole" "$N" 0 cross)"
 i=0
 while [ "$i" -lt "$ROUNDS" ]; do
-    w=$("$T/b_whole" "$N"); t=$("$T/b_notally" "$N"); m=$("$T/b_moves" "$N"); f=$("$T/b_nofields" "$N")
-    s=$("$T/b_whole" "$N" 0 stream)
-    echo "  whole $w   no tally $t   moves $m   no fields $f   stream $s"
-    echo "$w $t $m $f $s" >>"$T/all"
+    w=$("$T/b_whole" "$N"); t=$("$T/b_notally" "$N"); x=$("$T/b_crossers" "$N"); m=$("$T/b_moves" "$N")
+    f=$("$T/b_nofields" "$N"); s=$("$T/b_whole" "$N" 0 stream)
+    echo "  whole $w   no tally $t   crossers $x   moves $m   no fields $f   stream $s"
+    echo "$w $t $x $m $f $s" >>"$T/all"
     i=$((i + 1))
 done
-awk 'NR == 1 { for (j = 1; j <= 5; ++j) b[j] = $j } { for (j = 1; j <= 5; ++j) if ($j < b[j]) b[j] = $j }
-    END { printf "  best: whole %.3f (%.1f x stream), no tally %.3f (%.1f x), moves %.3f (%.1f x), no fields %.3f (%.1f x), stream %.3f\n",
-          b[1], b[1] / b[5], b[2], b[2] / b[5], b[3], b[3] / b[5], b[4], b[4] / b[5], b[5] }' "$T/all"
+awk 'NR == 1 { for (j = 1; j <= 6; ++j) b[j] = $j } { for (j = 1; j <= 6; ++j) if ($j < b[j]) b[j] = $j }
+    END { printf "  best: whole %.3f (%.1f x stream), no tally %.3f (%.1f x), crossers %.3f (%.1f x), moves %.3f (%.1f x), no fields %.3f (%.1f x), stream %.3f\n",
+          b[1], b[1] / b[6], b[2], b[2] / b[6], b[3], b[3] / b[6], b[4], b[4] / b[6], b[5], b[5] / b[6], b[6] }' "$T/all"
