@@ -147,6 +147,75 @@ static void test_walls(void)
     free(mem);
 }
 
+/* couette_dsmc_instant against the particles themselves, in both modes (kinetic in
+   d = 2 and 3, Boltzmann in d = 3, its only dimension): per layer the count (exactly), the mean velocity and the temperature
+   m sum |v - u|^2 / (d (n - 1)) (summed here in two passes about the mean, the
+   library in one from the raw sums), a layer with fewer than 2 particles reporting
+   u = 0, T = 0; in d = 2 no particle has z motion. */
+static void test_instant(void)
+{
+    enum { M = 16 };
+    int model, d, sp, few = 0;
+    g_group = "instant";
+    for (model = 0; model < 2; ++model)
+        for (d = 2; d <= 3; ++d) {
+            couette_dsmc_config c;
+            couette_dsmc *s;
+            void *mem;
+            couette_dsmc_cell cell[M];
+            int bad = 0, I;
+            if (model && d == 2) continue;
+            couette_dsmc_config_default(&c);
+            c.model = model ? COUETTE_DSMC_BOLTZMANN : COUETTE_DSMC_KINETIC;
+            c.d = d; c.layers = M; c.L = 2.0; c.N2 = 3000; c.N1 = 24;   /* impurity layers with 0 or 1 too */
+            c.t_transient = 0; c.t_average = 1.0; c.batches = 2; c.dt = 0.01;
+            s = make(&c, &mem);
+            if (!s) { CHECK(0, "init (model %d, d = %d)", model, d); continue; }
+            couette_dsmc_advance(s, 37);
+            for (sp = 1; sp <= 2; ++sp) {
+                couette_dsmc_particles p;
+                double cnt[M] = {0}, u[M][3] = {{0}}, t[M] = {0};
+                const double m = sp == 1 ? c.mu : 1.0, dy = c.L / M;
+                long k;
+                couette_dsmc_get_particles(s, sp, &p);
+                if (couette_dsmc_instant(s, sp, cell) != COUETTE_DSMC_OK) { ++bad; continue; }
+                for (k = 0; k < p.n; ++k) {
+                    int J = (int)((p.y[k] + 0.5 * c.L) / dy);
+                    J = J < M ? J : M - 1;
+                    cnt[J] += 1; u[J][0] += p.vx[k]; u[J][1] += p.vy[k]; u[J][2] += p.vz[k];
+                    if (d == 2 && p.vz[k] != 0) ++bad;
+                }
+                for (I = 0; I < M; ++I)
+                    if (cnt[I] > 0) { u[I][0] /= cnt[I]; u[I][1] /= cnt[I]; u[I][2] /= cnt[I]; }
+                for (k = 0; k < p.n; ++k) {
+                    int J = (int)((p.y[k] + 0.5 * c.L) / dy), j;
+                    const double v[3] = {p.vx[k], p.vy[k], p.vz[k]};
+                    J = J < M ? J : M - 1;
+                    for (j = 0; j < 3; ++j) t[J] += (v[j] - u[J][j]) * (v[j] - u[J][j]);
+                }
+                for (I = 0; I < M; ++I) {
+                    const couette_dsmc_cell *o = cell + I;
+                    const double T = cnt[I] >= 2 ? m * t[I] / (d * (cnt[I] - 1)) / 0.5 : 0.0;   /* T/T_w, T_w = 1/2 */
+                    const double n = cnt[I] * M / (double)p.n, du = 1e-12 * (1 + sqrt(T));
+                    if (o->n != n || fabs(o->y - (-0.5 * c.L + (I + 0.5) * dy)) > 1e-15) ++bad;
+                    if (cnt[I] < 2 ? (o->ux != 0 || o->uy != 0 || o->uz != 0 || o->T != 0)
+                                   : (fabs(o->ux - u[I][0]) > du || fabs(o->uy - u[I][1]) > du ||
+                                      fabs(o->uz - u[I][2]) > du || fabs(o->T - T) > 1e-10 * T))
+                        ++bad;
+                    if (o->Pxx != 0 || o->Pxy != 0 || o->qx != 0 || o->qy != 0) ++bad;
+                    few += cnt[I] < 2;
+                }
+            }
+            CHECK(bad == 0, "%s, d = %d: %d layers or particles differ from the direct sums", model ? "Boltzmann" : "kinetic", d,
+                  bad);
+            CHECK(couette_dsmc_instant(s, 0, cell) == COUETTE_DSMC_EINVAL && couette_dsmc_instant(s, 2, 0) == COUETTE_DSMC_EINVAL &&
+                      couette_dsmc_instant(0, 2, cell) == COUETTE_DSMC_EINVAL,
+                  "instant refuses a bad species, output or simulation");
+            free(mem);
+        }
+    CHECK(few > 0, "some layers had fewer than 2 impurity particles (%d)", few);
+}
+
 /* The mean temperature at equilibrium between walls at T_w, from R independent runs
    (their scatter is the error). Relaxations resample velocities without conserving
    energy exactly, so each run's energy random-walks between wall contacts, on a time
@@ -1322,6 +1391,7 @@ int main(int argc, char **argv)
     test_config();
     test_walls();
     test_equilibrium();
+    test_instant();
     test_equilibrium_temperature();
     test_few_per_layer();
     test_step_moments();
