@@ -350,7 +350,16 @@ static void test_targets(void)
         img[ck / 2] ^= 4;
         CHECK(couette_dsmc_checkpoint_check(img, ck, mem, B->memsize, msg, sizeof msg) == COUETTE_DSMC_EFORMAT &&
               strstr(msg, "checksum"), "checksum: '%s'", msg);
-        img[ck / 2] ^= 4;
+        {   /* the header-only checks see the checksum too (the state check is not run) */
+            couette_dsmc_config cc;
+            CHECK(couette_dsmc_checkpoint_check(img, ck, 0, 0, msg, sizeof msg) == COUETTE_DSMC_EFORMAT &&
+                      strstr(msg, "checksum") && couette_dsmc_checkpoint_config(img, ck, &cc) == COUETTE_DSMC_EFORMAT,
+                  "checksum, header only: '%s'", msg);
+            img[ck / 2] ^= 4;
+            CHECK(couette_dsmc_checkpoint_config(img, ck, &cc) == COUETTE_DSMC_OK && cc.N1 == B->c.N1 && cc.N2 == B->c.N2 &&
+                      cc.layers == B->c.layers && cc.L == B->c.L && cc.dt == B->c.dt && cc.seed == B->c.seed,
+                  "the configuration of an intact image");
+        }
         CHECK(couette_dsmc_checkpoint_check(img, ck, mem, couette_dsmc__gap(mem) + B->bytes - 1, msg, sizeof msg) == COUETTE_DSMC_ENOMEM &&
               strstr(msg, "memory"), "small memory: '%s'", msg);
         CHECK(couette_dsmc_checkpoint_check(img, ck, 0, 0, msg, sizeof msg) == COUETTE_DSMC_EINVAL && strstr(msg, "header valid"),
@@ -370,6 +379,84 @@ static void test_targets(void)
         }
         free(img); free(mem);
     }
+}
+
+/* ---- particles exactly at the walls ---- */
+/* y = +-L/2 is inside the channel: an image with the last particle of the last layer
+   moved to y = +L/2 and the first of the first layer to -L/2 is accepted, its moments
+   bitwise unchanged (the layer of y = +L/2 is the last one: the kinetic mode's layer
+   arrays have the entry M for it, added to M - 1's after the particles before it; the
+   Boltzmann mode's cells clamp to M - 1). In the Boltzmann mode, whose
+   per-step state is the counts alone, the one on the upper wall is also set at rest in
+   y: it stays there through the flight (y + 0 dt is not beyond the wall). Every
+   particle is then still counted in exactly one layer. */
+static void test_at_walls(void)
+{
+    int i, tried = 0;
+    char msg[MSG];
+    g_group = "at the walls";
+    for (i = 0; i < NBASE; ++i) {
+        base *B = g_base + i;
+        size_t ck = B->bytes + 8;
+        unsigned char *img = malloc(ck), *mem = malloc(B->memsize);
+        couette_dsmc *s = (couette_dsmc *)img, *sim = 0;
+        int sp, bad = 0;
+        msg[0] = '\0';
+        memcpy(img, B->img[1], ck);
+        for (sp = 1; sp <= 2; ++sp) {
+            const long n = sp == 1 ? s->cfg.N1 : s->cfg.N2;
+            const int M = s->cfg.layers;
+            double *y = COUETTE_DSMC__PTR(s, s->off_p[sp][0], double), *vy = COUETTE_DSMC__PTR(s, s->off_p[sp][2], double);
+            long k, top = -1, bottom = -1;
+            if (n < 1) continue;
+            for (k = 0; k < n; ++k) {          /* the layer as the stepper's tally finds it */
+                const int J = (int)((y[k] + 0.5 * s->cfg.L) * (1.0 / s->dy));
+                if (J == M - 1) top = k;
+                if (J == 0 && bottom < 0) bottom = k;
+            }
+            if (top >= 0) {
+                y[top] = 0.5 * s->cfg.L;
+                if (s->cfg.model == COUETTE_DSMC_BOLTZMANN) vy[top] = 0.0;
+            }
+            if (bottom >= 0) y[bottom] = -0.5 * s->cfg.L;
+            bad += top < 0 || bottom < 0;
+        }
+        rehash(img, B->bytes);
+        CHECK(couette_dsmc_checkpoint_check(img, ck, mem, B->memsize, msg, sizeof msg) == COUETTE_DSMC_OK &&
+                  couette_dsmc_checkpoint_load(img, ck, mem, B->memsize, 0, 0, &sim) == COUETTE_DSMC_OK,
+              "%s: particles at the walls refused (%s)", B->name, msg);
+        CHECK(bad == 0, "%s: %d species without a particle in the first or the last layer", B->name, bad);
+        if (sim) {
+            couette_dsmc_cell *cell = malloc((size_t)sim->cfg.layers * sizeof *cell);
+            long st;
+            for (st = 0; st < 3 && cell; ++st) {
+                couette_dsmc_advance(sim, 1);
+                for (sp = 1; sp <= 2; ++sp) {
+                    const long n = sp == 1 ? sim->cfg.N1 : sim->cfg.N2;
+                    double tot = 0;
+                    int I;
+                    if (n < 1) continue;
+                    couette_dsmc_instant(sim, sp, cell);
+                    for (I = 0; I < sim->cfg.layers; ++I) tot += cell[I].n * (double)n / sim->cfg.layers;
+                    bad += fabs(tot - n) > 1e-9 * n;
+                }
+                bad += !particles_ok(sim);
+                {   /* and the state is consistent: its image validates (the Boltzmann mode's
+                       per-step counts are the cell lists', couette_dsmc_instant's the particles') */
+                    unsigned char *again = malloc(ck), *m2 = malloc(B->memsize);
+                    bad += !again || !m2 || couette_dsmc_checkpoint_save(sim, again, ck) != COUETTE_DSMC_OK ||
+                           couette_dsmc_checkpoint_check(again, ck, m2, B->memsize, msg, sizeof msg) != COUETTE_DSMC_OK;
+                    free(again); free(m2);
+                }
+            }
+            CHECK(cell && bad == 0, "%s: %d steps with particles lost, outside or inconsistent after starting at the walls (%s)",
+                  B->name, bad, msg);
+            free(cell);
+            ++tried;
+        }
+        free(img); free(mem);
+    }
+    printf("%d images with particles exactly at the walls: accepted, and stepped on with every particle counted\n", tried);
 }
 
 /* ---- the Boltzmann cell lists are scratch ---- */
@@ -665,6 +752,7 @@ int main(int argc, char **argv)
 #endif
     test_targets();
     test_scratch_lists();
+    test_at_walls();
     test_fuzz(argc >= 2 ? atol(argv[1]) : 20000);
     for (i = 0; i < NBASE; ++i)
         for (j = 0; j < NSNAP; ++j) free(g_base[i].img[j]);

@@ -473,7 +473,16 @@ static void test_contract(void)
 {
     int s;
     g_group = "contract";
-    for (s = -4; s <= 0; ++s) CHECK(couette_strerror(s) != 0 && strlen(couette_strerror(s)) > 5, "strerror(%d)", s);
+    for (s = -4; s <= 0; ++s) {   /* each code its own message, none the unknown codes' */
+        int t, same = 0;
+        for (t = -4; t < s; ++t) same += strcmp(couette_strerror(s), couette_strerror(t)) == 0;
+        CHECK(couette_strerror(s) != 0 && strlen(couette_strerror(s)) > 5 && !same &&
+                  strcmp(couette_strerror(s), couette_strerror(-5)) != 0,
+              "strerror(%d)", s);
+    }
+    CHECK(strstr(couette_strerror(-5), "unknown") && !strcmp(couette_strerror(1), couette_strerror(-5)) &&
+              !strcmp(couette_strerror(-2147483647 - 1), couette_strerror(-5)),
+          "strerror of unknown codes: '%s'", couette_strerror(-5));
     CHECK(strcmp(couette_strerror(COUETTE_OK), "success") == 0, "strerror(OK)");
     CHECK(strlen(COUETTE_VERSION_STRING) >= 5 && COUETTE_VERSION_MAJOR >= 0, "version");
     CHECK(couette_zeta_star(0.9) == 0.5 * (1 - 0.9), "zeta*");

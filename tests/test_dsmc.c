@@ -108,7 +108,15 @@ static void test_config(void)
         per = (double)(couette_dsmc_memory_size(&a) - couette_dsmc_memory_size(&z)) / (2.0 * (1000000 - 1000));
         CHECK(per <= 40.0, "%.1f bytes per particle", per);
     }
-    CHECK(strlen(couette_dsmc_strerror(COUETTE_DSMC_EFORMAT)) > 10 && couette_dsmc_strerror(99) != 0, "strerror");
+    {   /* each status its own message, none the unknown codes' */
+        int st, t, bad = 0;
+        for (st = -4; st <= 0; ++st) {
+            for (t = -4; t < st; ++t) bad += !strcmp(couette_dsmc_strerror(st), couette_dsmc_strerror(t));
+            bad += strlen(couette_dsmc_strerror(st)) < 5 || !strcmp(couette_dsmc_strerror(st), couette_dsmc_strerror(99));
+        }
+        CHECK(!bad && couette_dsmc_strerror(99) != 0 && !strcmp(couette_dsmc_strerror(-5), couette_dsmc_strerror(99)),
+              "strerror (%d clashes; unknown: '%s')", bad, couette_dsmc_strerror(99));
+    }
 }
 
 static void test_walls(void)
