@@ -191,6 +191,8 @@ static void test_integrals(void)
 static double f_cubic(double x, void *c) { (void)c; return x * x * x - 2.0; }
 static double f_cos(double x, void *c) { (void)c; return cos(x) - x; }
 static double f_nan(double x, void *c) { (void)c; return x > 0.5 ? NAN : -1.0; }
+/* finite at the ends, NaN between 0.2 and 0.8 (off its domain inside the bracket) */
+static double f_hole(double x, void *c) { (void)c; return x < 0.2 ? -1.0 : (x > 0.8 ? 1.0 : NAN); }
 static int g_calls;
 static double f_count(double x, void *c) { (void)c; ++g_calls; return x - 0.3; }
 
@@ -206,6 +208,9 @@ static void test_brent(void)
     CHECK(couette_brent(f_cubic, 0, 2.0, 3.0, 0.0, 100, &r) == COUETTE_EDOMAIN, "no sign change");
     CHECK(couette_brent(f_cubic, 0, NAN, 3.0, 0.0, 100, &r) == COUETTE_EDOMAIN, "NaN bracket");
     CHECK(couette_brent(f_nan, 0, 0.0, 1.0, 0.0, 100, &r) == COUETTE_EDOMAIN, "f returns NaN");
+    CHECK(couette_brent(f_hole, 0, 0.0, 1.0, 0.0, 100, &r) == COUETTE_EDOMAIN && r.x >= 0 && r.x <= 1 &&
+              r.fx == f_hole(r.x, 0) && r.iterations >= 1,
+          "f NaN at an iterate: the last finite point (x = %g, f = %g, %d iterations)", r.x, r.fx, r.iterations);
     CHECK(couette_brent(f_cos, 0, 0.0, 1.0, 0.0, 2, &r) == COUETTE_ENOCONVERGE, "iteration cap");
     CHECK(couette_brent(0, 0, 0.0, 1.0, 0.0, 2, &r) == COUETTE_EDOMAIN, "NULL f");
     g_calls = 0;

@@ -148,6 +148,21 @@ static void test_references(void)
               r->d, r->alpha, gm, r->gamma_min, fabs(gm / r->gamma_min - 1));
         st = couette_gas_solve(r->d, r->alpha, r->a_min, &g);
         CHECK(st == COUETTE_OK, "solve at the mpmath a_min: status %d (d=%d, alpha=%g)", st, r->d, r->alpha);
+        if (r->a_min > 0) {   /* a true turning point (a_min = 0: gamma_min is where a^2 reaches 0 first),
+                                 searched for from a left end off the domain (D <= 0) */
+            couette__gasctx c;
+            couette__gasgam g0;
+            const double zeta = 0.5 * (1.0 - r->alpha), hi = 0.5 * r->gamma_min;
+            double lo = r->gamma_min, got = 0;
+            int k;
+            couette__gas_at_zero(r->d, zeta, &g0);
+            couette__gasctx_init(&c, r->d, zeta, 0.0, 0, &g0);
+            for (k = 0; k < 100 && couette__gas_slope_f(lo, &c) == couette__gas_slope_f(lo, &c); ++k) lo *= 1.25;
+            st = couette__gas_slope_f(hi, &c) > 0 ? couette__turning(&c, lo, hi, &got) : -99;
+            CHECK(k < 100 && st == COUETTE_OK && fabs(got - r->gamma_min) <= 1e-12 * fabs(r->gamma_min),
+                  "turning point from off the domain (gamma = %.3g): status %d, %.17g (d=%d, alpha=%g)", lo, st, got, r->d,
+                  r->alpha);
+        }
     }
     g_group = "near the turning point";
     for (i = 0; i < NELEM(ref_near_turning); ++i) {
