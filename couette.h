@@ -179,7 +179,9 @@ typedef struct {
 
 /* Solve (III.9) for gamma at reduced shear rate a >= 0. a < a_min: ENOSOLUTION. */
 COUETTE_DEF int couette_gas_solve(int d, double alpha22, double a, couette_gas *out);
-/* The same state parametrized by gamma: (III.9) is explicit in a^2. */
+/* The same state parametrized by gamma: (III.9) is explicit in a^2. A gamma whose a
+   exceeds COUETTE_SHEAR_MAX (beyond its rounding) is outside the domain: EDOMAIN, as
+   for the impurity (couette_impurity_at_gamma). */
 COUETTE_DEF int couette_gas_at_gamma(int d, double alpha22, double gamma, couette_gas *out);
 COUETTE_DEF int couette_a_of_gamma(int d, double alpha22, double gamma, double *a);
 /* Lower end of the continued branch: the smallest a (and its gamma) reached by
@@ -2808,6 +2810,10 @@ static int couette__gas_at_gamma(int d, double alpha22, double gamma, const coue
             return COUETTE_ENOSOLUTION;
     }
     *a = COUETTE_SQRT(a2);
+    /* the documented domain, a <= COUETTE_SHEAR_MAX, holds for a state given by its gamma
+       too (gamma ~ 1e5 reaches it); the allowance is a(gamma)'s rounding, so that the
+       gamma couette_gas_solve returns at a = COUETTE_SHEAR_MAX maps back */
+    if (*a > COUETTE_SHEAR_MAX * (1.0 + 1e-12)) return COUETTE_EDOMAIN;
     return st;
 }
 
@@ -2849,7 +2855,6 @@ COUETTE_DEF int couette_impurity_at_gamma_opt(const couette_system *s, double ga
     if (!out || couette__check_system(s) || !COUETTE__ISFINITE(gamma)) return COUETTE_EDOMAIN;
     st = couette__gas_at_gamma(s->d, s->alpha22, gamma, &o, &g, &a);
     if (st != COUETTE_OK) return st;
-    if (a > COUETTE_SHEAR_MAX) return COUETTE_EDOMAIN;
     st = couette__impurity_finish(s, &g, a, &o, out);
     if (st != COUETTE_OK) return st;
     couette__gas_fill(&g, a, &out->gas);

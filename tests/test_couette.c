@@ -301,6 +301,32 @@ static void test_gas(void)
         CHECK(couette_a_of_gamma(3, 0.9, 1.0, 0) == COUETTE_EDOMAIN, "NULL a");
         CHECK(couette_gas_at_gamma(3, 1.0, -1e-3, &g) == COUETTE_ENOSOLUTION, "elastic gas has no gamma < 0");
         CHECK(couette_a_of_gamma(3, 0.9, -0.2, &a) == COUETTE_ENOSOLUTION, "beyond the continued branch");
+        /* a <= COUETTE_SHEAR_MAX for a state given by gamma too (a(1e6) = 1756 at alpha22 = 0.9), and
+           the gamma of a = COUETTE_SHEAR_MAX maps back to it, gas and impurity */
+        {
+            couette_system s = {3, 0.9, 0.9, 2.0, 1.0};
+            couette_impurity m;
+            int dd;
+            CHECK(couette_gas_at_gamma(3, 0.9, 1e6, &g) == COUETTE_EDOMAIN && couette_a_of_gamma(3, 0.9, 1e6, &a) == COUETTE_EDOMAIN &&
+                      couette_impurity_at_gamma(&s, 1e6, &m) == COUETTE_EDOMAIN,
+                  "gamma beyond a = COUETTE_SHEAR_MAX");
+            for (dd = 2; dd <= 3; ++dd) {
+                const double alphas[] = {0.3, 0.8, 1.0};
+                int j;
+                for (j = 0; j < 3; ++j) {
+                    couette_gas h;
+                    int st = couette_gas_solve(dd, alphas[j], COUETTE_SHEAR_MAX, &h), st2 = -9, st3 = -9;
+                    s.d = dd; s.alpha22 = s.alpha12 = alphas[j];
+                    if (st == COUETTE_OK) {
+                        st2 = couette_gas_at_gamma(dd, alphas[j], h.gamma, &g);
+                        st3 = couette_impurity_at_gamma(&s, h.gamma, &m);
+                    }
+                    CHECK(st == COUETTE_OK && st2 == COUETTE_OK && st3 == COUETTE_OK && near(g.a, COUETTE_SHEAR_MAX, 1e-12, 0) &&
+                              couette_gas_at_gamma(dd, alphas[j], 1.01 * h.gamma, &g) == COUETTE_EDOMAIN,
+                          "round trip at a = COUETTE_SHEAR_MAX (d = %d, alpha22 = %g): %d %d %d", dd, alphas[j], st, st2, st3);
+                }
+            }
+        }
         CHECK(couette_a_threshold(3, 2.0) != couette_a_threshold(3, 2.0), "a_threshold NaN on bad alpha");
     }
 }
