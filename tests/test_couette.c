@@ -519,6 +519,56 @@ static void test_contract(void)
     CHECK(couette_zeta_star(0.9) == 0.5 * (1 - 0.9), "zeta*");
 }
 
+/* Every public entry point on bad arguments: a status or NaN, never a crash (NULL
+   outputs, NaN and out-of-range inputs, d and index checks), and options' fields <= 0
+   taken as the defaults (results bitwise those of NULL options). Not tested, because
+   not observable: the floors of quad_tol (4 eps) and root_tol (2 eps) and the cap of
+   10 levels. The quadrature's stopping rule allows for rounding, so that refinement
+   ends before them: a gas point at a = 1 takes the same 187 nodes at quad_tol = 5e-14,
+   4 eps and 1e-300, at 2 to 20 levels (2026-12-20). */
+static int gas_same(const couette_gas *x, const couette_gas *y)
+{
+    return x->gamma == y->gamma && x->Pxx == y->Pxx && x->Pxy == y->Pxy && x->eta == y->eta && x->lambda == y->lambda &&
+           x->phi == y->phi && x->neval == y->neval;
+}
+static void test_arguments(void)
+{
+    couette_system sy = {3, 0.9, 0.9, 2.0, 1.0};
+    couette_impurity m;
+    couette_gas g, h;
+    couette_root r;
+    double am, gm;
+    g_group = "arguments";
+    CHECK(couette_a_min(3, 0.9, 0, &gm) == COUETTE_EDOMAIN && couette_a_min(3, 0.9, &am, 0) == COUETTE_EDOMAIN &&
+              couette_a_min(3, NAN, &am, &gm) == COUETTE_EDOMAIN && couette_a_min(4, 0.9, &am, &gm) == COUETTE_EDOMAIN,
+          "a_min");
+    CHECK(isnan(couette_a_threshold(3, 0.0)) && isnan(couette_a_threshold(3, 1.5)) && isnan(couette_a_threshold(4, 0.9)) &&
+              isnan(couette_a_threshold(3, NAN)),
+          "a_threshold");
+    CHECK(isnan(couette_F(2, 0, 0.5, 0.1)) && isnan(couette_F(0, 3, 0.5, 0.1)) && isnan(couette_F(-1, 0, 0.5, 0.1)) &&
+              isnan(couette_F(0, -1, 0.5, 0.1)) && isnan(couette_F(0, 0, NAN, 0.1)) && isnan(couette_Ghat(4, 0.5, 0.1)) &&
+              isnan(couette_Ghat(3, 0.5, NAN)) && isnan(couette_Hhat(INFINITY, 0.1)) && !isnan(couette_F(1, 2, 0.5, 0.1)),
+          "F, Ghat, Hhat");
+    CHECK(couette_brent(f_cubic, 0, 0.0, 2.0, -1.0, 100, &r) == COUETTE_EDOMAIN &&
+              couette_brent(f_cubic, 0, 0.0, 2.0, NAN, 100, &r) == COUETTE_EDOMAIN &&
+              couette_brent(f_cubic, 0, 0.0, 2.0, 0.0, 100, 0) == COUETTE_EDOMAIN &&
+              couette_brent(f_cubic, 0, 0.0, INFINITY, 0.0, 100, &r) == COUETTE_EDOMAIN,
+          "brent: xtol, output, bracket");
+    CHECK(couette_brent(f_cubic, 0, 0.0, 2.0, 0.0, 0, &r) == COUETTE_OK && near(r.x, cbrt(2.0), 4e-16, 0),
+          "brent: max_iter <= 0 is the default");
+    CHECK(couette_gas_at_gamma(3, 0.9, 0.1, 0) == COUETTE_EDOMAIN && couette_gas_solve(3, 0.9, 1.0, 0) == COUETTE_EDOMAIN &&
+              couette_impurity_at_gamma(&sy, 0.1, 0) == COUETTE_EDOMAIN && couette_impurity_at_gamma(0, 0.1, &m) == COUETTE_EDOMAIN &&
+              couette_impurity_at_gamma(&sy, NAN, &m) == COUETTE_EDOMAIN && couette_impurity_solve(&sy, 1.0, 0) == COUETTE_EDOMAIN &&
+              couette_impurity_solve(0, 1.0, &m) == COUETTE_EDOMAIN,
+          "NULL outputs and systems, NaN gamma");
+    {
+        couette_options o = {-1, -1, -5, -2};      /* all defaults */
+        CHECK(couette_gas_solve(3, 0.9, 1.0, &h) == COUETTE_OK && couette_gas_solve_opt(3, 0.9, 1.0, &o, &g) == COUETTE_OK &&
+                  gas_same(&g, &h),
+              "options <= 0 are the defaults");
+    }
+}
+
 /* Navier-Stokes threshold estimates against tests/gen_ns.py; the hard-sphere and
    model estimates coincide with a_th to first order in 1 - alpha only for the model:
    a_th^NS(model)/a_th -> 1, a_th^NS(hard spheres)/a_th -> sqrt(3/5) (d = 3), the
@@ -560,6 +610,7 @@ int main(void)
     test_ns_thresholds();
     test_lambda1_correction();
     test_contract();
+    test_arguments();
     printf("%d passed, %d failed\n", g_pass, g_fail);
     return g_fail != 0;
 }
