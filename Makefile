@@ -18,7 +18,7 @@ HDR     := couette.h
 DHDR    := couette_dsmc.h
 TESTHDR := tests/reference_data.h tests/ns_data.h tests/check.h
 
-.PHONY: all test mpi bench bench-sorted bench-versions bench-parts fuzz demo figures accuracy tables reference clean
+.PHONY: all test mpi bench bench-sorted bench-versions bench-parts coverage fuzz demo figures accuracy tables reference clean
 
 all: $(B)/coefficients $(B)/couette-sim
 
@@ -170,6 +170,9 @@ bench-sorted: $(B)/bench_sorted
 # the kinetic stepper against another commit's (REV, default the first-order stepper)
 bench-versions:
 	@CC="$(CC)" NATIVE="$(NATIVE)" sh tests/bench_versions.sh $(REV)
+# line coverage of the two headers by make test's C programs (gcov; prints the lines never run)
+coverage:
+	@CC="$(CC)" NATIVE="$(NATIVE)" sh tests/coverage.sh
 # coverage-guided fuzzing by hand (clang with libFuzzer; make test runs a fixed number
 # of inputs of each target): FUZZ = checkpoint, points, options or manifest, FUZZ_TIME s
 FUZZ ?= checkpoint

@@ -1,0 +1,65 @@
+#!/bin/sh
+# Line coverage of couette.h and couette_dsmc.h by make test's C programs, with gcov
+# (which comes with gcc): builds them with --coverage in a temporary folder, runs them
+# (the DSMC physics and the solver in their quick sizes, the command-line tests on a
+# coverage build of couette-sim), and prints for each header the lines run and the
+# source of every line no program ran. A tool for finding untested paths (make
+# coverage), not a test: it asserts nothing. Needs gcc and gcov (GCOV=gcov-12, ...).
+#   sh tests/coverage.sh
+# On 2026-12-20: couette.h 650 of 652 lines, couette_dsmc.h 1475 of 1478. Never run:
+# the impurity solver's re-evaluation at its root (run by the full test_solver, not its
+# quick size), the Boltzmann mode's "too many particles" refusal (unreachable within the
+# other limits: N <= 2e9 and M <= 1e7 keep the lists' indices below 2^31), the scalar
+# cell_of's clamp (its SSE2 lanes clamp instead; a COUETTE_DSMC_NO_SIMD build of
+# fuzz_checkpoint runs it and fails without it) and the lists' prefetch past 2^20
+# particles.
+set -eu
+cd "$(dirname "$0")/.."
+root=$(pwd)
+CC=${CC:-gcc}
+GCOV=${GCOV:-gcov}
+NATIVE=${NATIVE-$($CC -march=native -E -x c /dev/null >/dev/null 2>&1 && echo -march=native || echo "")}
+command -v "$GCOV" >/dev/null 2>&1 || { echo "coverage: $GCOV not found" >&2; exit 1; }
+T=$(mktemp -d "${TMPDIR:-/tmp}/couette-cov.XXXXXX")
+trap 'rm -rf "$T"' EXIT
+cd "$T"
+cov() { out=$1; shift; $CC -O1 --coverage -std=c99 -I"$root" -o "$out" "$@" -lm; }
+cov test_couette "$root/tests/test_couette.c"
+cov test_solver "$root/tests/test_solver.c"
+cov test_dsmc $NATIVE "$root/tests/test_dsmc.c"
+cov test_dsmc_sse2 "$root/tests/test_dsmc.c"
+for v in 0 2 3; do cov "payback$v" -DCOUETTE_DSMC_PAYBACK=$v "$root/tests/test_payback.c"; done
+cov fuzz_checkpoint "$root/tests/fuzz_checkpoint.c"
+cov fuzz_points -pthread "$root/tests/fuzz_points.c"
+cov simd $NATIVE "$root/tests/simd_a.c" "$root/tests/simd_b.c"
+cov couette-sim $NATIVE -pthread "$root/examples/simulate.c"
+run() { "$@" >"$T/run.log" 2>&1 || { echo "coverage: $* failed:" >&2; tail -5 "$T/run.log" >&2; exit 1; }; }
+run ./test_couette
+run ./test_solver quick
+run ./test_dsmc quick
+run ./test_dsmc_sse2 quick
+for v in 0 2 3; do run "./payback$v"; done
+run ./fuzz_checkpoint
+run ./fuzz_points
+run ./simd
+(cd "$root" && SIM="$T/couette-sim" FUZZ="$T/fuzz_checkpoint" sh tests/test_cli.sh) >"$T/cli.log" 2>&1 ||
+    { echo "coverage: tests/test_cli.sh failed:" >&2; tail -5 "$T/cli.log" >&2; exit 1; }
+for g in *.gcno; do
+    mkdir -p "g.${g%.gcno}"
+    (cd "g.${g%.gcno}" && "$GCOV" -p -o .. "../$g" >/dev/null 2>&1) || true
+done
+for h in couette.h couette_dsmc.h; do
+    # the gcov files of header h from every program: count:line:source, counts merged by max
+    find . -name "*#$h.gcov" | sort | xargs awk -v h="$h" '
+        { n = index($0, ":"); if (!n) next
+          c = substr($0, 1, n - 1); rest = substr($0, n + 1); m = index(rest, ":"); if (!m) next
+          ln = substr(rest, 1, m - 1) + 0; text = substr(rest, m + 1); gsub(/ /, "", c)
+          if (ln == 0 || c == "-") next
+          v = (c ~ /^[#=]/) ? 0 : c + 0
+          if (!(ln in cnt) || v > cnt[ln]) cnt[ln] = v
+          src[ln] = text }
+        END { ex = 0; un = 0
+              for (l in cnt) { ex++; if (cnt[l] == 0) un++ }
+              printf "%s: %d of %d lines run (%.1f %%); never run:\n", h, ex - un, ex, ex ? 100 * (ex - un) / ex : 0
+              for (l = 1; l <= 100000; ++l) if ((l in cnt) && cnt[l] == 0) { t = src[l]; sub(/^ +/, "", t); printf "  %5d  %s\n", l, substr(t, 1, 110) } }'
+done
