@@ -2809,11 +2809,12 @@ static int couette__gas_at_gamma(int d, double alpha22, double gamma, const coue
         if (couette__gas_eval(d, zeta, gh, o, &h) == COUETTE_EDOMAIN || !(h.D > 0) || !(couette__gas_slope(&h) > 0))
             return COUETTE_ENOSOLUTION;
     }
-    *a = COUETTE_SQRT(a2);
     /* the documented domain, a <= COUETTE_SHEAR_MAX, holds for a state given by its gamma
-       too (gamma ~ 1e5 reaches it); the allowance is a(gamma)'s rounding, so that the
-       gamma couette_gas_solve returns at a = COUETTE_SHEAR_MAX maps back */
-    if (*a > COUETTE_SHEAR_MAX * (1.0 + 1e-12)) return COUETTE_EDOMAIN;
+       too (gamma ~ 3e5 reaches it at alpha22 = 0.9); the allowance is a(gamma)'s
+       rounding, so that the gamma couette_gas_solve returns at a = COUETTE_SHEAR_MAX
+       maps back */
+    if (COUETTE_SQRT(a2) > COUETTE_SHEAR_MAX * (1.0 + 1e-12)) return COUETTE_EDOMAIN;
+    *a = COUETTE_SQRT(a2);
     return st;
 }
 

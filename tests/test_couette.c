@@ -307,8 +307,9 @@ static void test_gas(void)
             couette_system s = {3, 0.9, 0.9, 2.0, 1.0};
             couette_impurity m;
             int dd;
+            a = -7.0;   /* outputs are written only on success */
             CHECK(couette_gas_at_gamma(3, 0.9, 1e6, &g) == COUETTE_EDOMAIN && couette_a_of_gamma(3, 0.9, 1e6, &a) == COUETTE_EDOMAIN &&
-                      couette_impurity_at_gamma(&s, 1e6, &m) == COUETTE_EDOMAIN,
+                      a == -7.0 && couette_impurity_at_gamma(&s, 1e6, &m) == COUETTE_EDOMAIN,
                   "gamma beyond a = COUETTE_SHEAR_MAX");
             for (dd = 2; dd <= 3; ++dd) {
                 const double alphas[] = {0.3, 0.8, 1.0};
