@@ -156,10 +156,10 @@ static void test_walls(void)
 }
 
 /* couette_dsmc_instant against the particles themselves, in both modes (kinetic in
-   d = 2 and 3, Boltzmann in d = 3, its only dimension): per layer the count (exactly), the mean velocity and the temperature
-   m sum |v - u|^2 / (d (n - 1)) (summed here in two passes about the mean, the
-   library in one from the raw sums), a layer with fewer than 2 particles reporting
-   u = 0, T = 0; in d = 2 no particle has z motion. */
+   d = 2 and 3, Boltzmann in d = 3, its only dimension): per layer the count (exactly),
+   the mean velocity and the temperature m sum |v - u|^2 / (d (n - 1)) (summed here in
+   two passes about the mean, the library in one from the raw sums), a layer with
+   fewer than 2 particles reporting u = 0, T = 0; in d = 2 no particle has z motion. */
 static void test_instant(void)
 {
     enum { M = 16 };
