@@ -238,7 +238,9 @@ COUETTE_DSMC_DEF int couette_dsmc_measure(const couette_dsmc *sim, double bulk_f
    couette_dsmc_measure_replicas takes R such blocks, one after the other, and gives
    the measurement of all of them, with errors from the scatter of the replicas
    (R >= 2); for R = 1 it equals couette_dsmc_measure of that run, bitwise. The
-   blocks are checked (EFORMAT if they cannot come from configuration c). */
+   blocks are checked as a checkpoint's samples are (EFORMAT if they cannot come from
+   configuration c: counts not whole, layer counts that do not add up to N x samples,
+   sums beyond what velocities within the checkpoint's cap can add up to). */
 COUETTE_DSMC_DEF uint64_t couette_dsmc_replica_seed(uint64_t seed, int replica);
 COUETTE_DSMC_DEF size_t couette_dsmc_samples_size(const couette_dsmc_config *c);
 COUETTE_DSMC_DEF int couette_dsmc_samples_get(const couette_dsmc *sim, double *block, size_t n);
@@ -2805,6 +2807,11 @@ static int couette_dsmc__measure_src(const couette_dsmc__src *src, double frac, 
            jackknife gives (it is inconsistent for a maximum); err 0, err_ok 0 */
         int spread = k == COUETTE_DSMC__ASPREAD || k == COUETTE_DSMC__GSPREAD || k == COUETTE_DSMC__PSPREAD ||
                      k == COUETTE_DSMC__P1SPREAD;
+        /* a value or an error that is not finite is reported as not measured, never as a
+           number (checked input keeps the sums bounded; no input found since, among
+           test_dsmc's random corruptions of blocks and the fuzzers' images, reaches this:
+           it keeps the contract whatever the ratios of the sums do) */
+        if (ok[k] && !(COUETTE_DSMC__FINITE(v[k]) && (spread || COUETTE_DSMC__FINITE(err[k])))) ok[k] = 0;
         e[k]->value = ok[k] ? v[k] : 0.0;
         e[k]->ok = ok[k];
         e[k]->err = ok[k] && !spread ? err[k] : 0.0;
@@ -2864,27 +2871,79 @@ COUETTE_DSMC_DEF int couette_dsmc_samples_get(const couette_dsmc *s, double *blo
     return COUETTE_DSMC_OK;
 }
 
-/* blocks from outside (another process, a file) are checked: counts whole numbers
-   (a block may be the sum of several runs' blocks), sums finite, the y = +L/2 slots
-   empty */
+/* A cap on every velocity component that no run comes near: thermal speeds are
+   sqrt(T/m) (at most ~100 v0 even at mu = 1e-4 and a few T_w), the walls move at U/2.
+   Input is held to it because huge but finite velocities overflow the moments (v^2
+   summed over a layer, v^3 in the sampled heat flux) to Inf and then NaN, which reaches
+   the positions and the layer index, and grow g_max past what the NTC candidate count
+   (a long) can hold; and sampled sums beyond what capped velocities can add up to
+   overflow the measurement. */
+static int couette_dsmc__within(double x, double bound)
+{
+    return COUETTE_DSMC__FINITE(x) && COUETTE_DSMC_FABS(x) <= bound;
+}
+
+static double couette_dsmc__vcap(const couette_dsmc_config *c)
+{
+    return 1e6 * (1.0 + c->U) < 1e300 ? 1e6 * (1.0 + c->U) : 1e300;
+}
+
+enum { COUETTE_DSMC__SAMP_TOP = 1, COUETTE_DSMC__SAMP_COUNT, COUETTE_DSMC__SAMP_MOMENTS, COUETTE_DSMC__SAMP_TOTAL };
+
+/* One batch's sampled moments of one species, its M + 1 rows of NSAMP sums, against
+   what `want` particle samples (N times the batch's samples) with velocities within
+   vcap can add up to: the y = +L/2 row empty, counts whole numbers in [0, want] that
+   sum to want, the sums finite and within the cap's powers (the diagonal second
+   moments not below the rounding of zero). 0 if so, else the reason (SAMP_*), with
+   the row in *row and the counts' sum in *tot. Shared by the checkpoint check and the
+   replicas' blocks. */
+static int couette_dsmc__samp_bad(const double *q, int M, double want, double vcap, int *row, double *tot)
+{
+    int I, k;
+    *tot = 0;
+    for (I = 0; I <= M; ++I, q += COUETTE_DSMC__NSAMP) {
+        const double n0 = q[0], b1 = 2 * n0 * vcap, b2 = 4 * b1 * vcap, b3 = 24 * b2 * vcap, z = -1e-12 * b2;
+        *row = I;
+        if (I == M) {
+            for (k = 0; k < COUETTE_DSMC__NSAMP; ++k)
+                if (q[k] != 0) return COUETTE_DSMC__SAMP_TOP;
+            continue;
+        }
+        if (!(n0 >= 0 && n0 <= want && n0 == floor(n0))) return COUETTE_DSMC__SAMP_COUNT;
+        *tot += n0;
+        if (!(couette_dsmc__within(q[1], b1) && couette_dsmc__within(q[2], b1) && couette_dsmc__within(q[3], b1) &&
+              couette_dsmc__within(q[4], b2) && q[4] >= z && couette_dsmc__within(q[5], b2) && q[5] >= z &&
+              couette_dsmc__within(q[6], b2) && q[6] >= z && couette_dsmc__within(q[7], b2) &&
+              couette_dsmc__within(q[8], b2) && couette_dsmc__within(q[9], b2) &&
+              couette_dsmc__within(q[10], b3) && couette_dsmc__within(q[11], b3)))
+            return COUETTE_DSMC__SAMP_MOMENTS;
+    }
+    if (want <= 9007199254740992.0 ? *tot != want : !(COUETTE_DSMC_FABS(*tot - want) <= 1e-9 * want))
+        return COUETTE_DSMC__SAMP_TOTAL;
+    return 0;
+}
+
+/* Blocks from outside (another process, a file) are checked as a checkpoint's samples
+   are: the counts of samples whole numbers (a block may be the sum of several runs'
+   blocks), and each batch's moments what that many samples of N particles can add up
+   to (couette_dsmc__samp_bad). Sums that were only finite had let a block with one sum
+   of 1e300 give "measured" estimates of Inf and NaN. */
 static int couette_dsmc__check_blocks(const couette_dsmc_config *c, const double *blocks, int R)
 {
-    size_t n = couette_dsmc_samples_size(c), i, per = 2 * ((size_t)c->layers + 1) * COUETTE_DSMC__NSAMP;
-    int r, b;
+    const size_t n = couette_dsmc_samples_size(c), rows = ((size_t)c->layers + 1) * COUETTE_DSMC__NSAMP;
+    const double vcap = couette_dsmc__vcap(c);
+    int r, b, sp, row;
+    double tot;
     for (r = 0; r < R; ++r) {
         const double *q = blocks + (size_t)r * n;
         for (b = 0; b < c->batches; ++b)
             if (!(q[b] >= 0 && q[b] <= 1e15 && q[b] == (double)(long)q[b])) return COUETTE_DSMC_EFORMAT;
-        for (i = (size_t)c->batches; i < n; ++i)
-            if (!COUETTE_DSMC__FINITE(q[i])) return COUETTE_DSMC_EFORMAT;
-        for (b = 0; b < c->batches; ++b) {
-            const double *m = q + c->batches + (size_t)b * per;
-            size_t k;
-            for (k = 0; k < COUETTE_DSMC__NSAMP; ++k)
-                if (m[(size_t)c->layers * COUETTE_DSMC__NSAMP + k] != 0 ||
-                    m[per / 2 + (size_t)c->layers * COUETTE_DSMC__NSAMP + k] != 0)
+        for (b = 0; b < c->batches; ++b)
+            for (sp = 1; sp <= 2; ++sp) {
+                const double want = (double)(sp == 1 ? c->N1 : c->N2) * q[b];
+                if (couette_dsmc__samp_bad(q + c->batches + ((size_t)b * 2 + (sp == 2)) * rows, c->layers, want, vcap, &row, &tot))
                     return COUETTE_DSMC_EFORMAT;
-        }
+            }
     }
     return COUETTE_DSMC_OK;
 }
@@ -3083,11 +3142,6 @@ static int couette_dsmc__same_off(const size_t *got, const size_t *want, int n, 
 }
 
 /* |x| <= bound, x finite (NaN fails) */
-static int couette_dsmc__within(double x, double bound)
-{
-    return COUETTE_DSMC__FINITE(x) && COUETTE_DSMC_FABS(x) <= bound;
-}
-
 /* Copies the image img (block only; its header already in s) into s and checks it
    against what init and advance can build, with one pass over the particles; the
    derived arrays are recomputed in s (equal to img's when it passes). The image's
@@ -3098,13 +3152,7 @@ static int couette_dsmc__check_state(couette_dsmc *s, const unsigned char *img, 
     const couette_dsmc_config *c = &s->cfg;
     const int M = c->layers, boltz = c->model == COUETTE_DSMC_BOLTZMANN;
     const double h = 0.5 * c->L, *q0;
-    /* A cap on every velocity component that no run comes near: thermal speeds are
-       sqrt(T/m) (at most ~100 v0 even at mu = 1e-4 and a few T_w), the walls move at
-       U/2. It is needed because huge but finite velocities overflow the moments (v^2
-       summed over a layer, v^3 in the sampled heat flux) to Inf and then NaN, which
-       reaches the positions and the layer index, and grow g_max past what the NTC
-       candidate count (a long) can hold. */
-    const double vcap = 1e6 * (1.0 + c->U) < 1e300 ? 1e6 * (1.0 + c->U) : 1e300;
+    const double vcap = couette_dsmc__vcap(c);   /* every velocity component within it */
     /* the largest -log(u) and Box-Muller radius sqrt(-2 log u) of a uniform u in
        (0, 1] with 53 bits (u >= 2^-53), with room for rounding */
     const double umin = 1.0 / 9007199254740992.0, emax = -COUETTE_DSMC_LOG(umin) * (1.0 + 1e-12);
@@ -3260,32 +3308,24 @@ static int couette_dsmc__check_state(couette_dsmc *s, const unsigned char *img, 
         for (sp = 1; sp <= 2; ++sp) {
             const double *q = COUETTE_DSMC__CPTR(s, s->off_samp, double) + ((size_t)b * 2 + (sp == 2)) * (M + 1) * COUETTE_DSMC__NSAMP;
             const double want = (double)(sp == 1 ? c->N1 : c->N2) * (double)s->samples[b];
-            double tot = 0;
-            for (I = 0; I <= M; ++I, q += COUETTE_DSMC__NSAMP) {
-                const double n0 = q[0], b1 = 2 * n0 * vcap, b2 = 4 * b1 * vcap, b3 = 24 * b2 * vcap, z = -1e-12 * b2;
-                if (I == M) {
-                    for (k = 0; k < COUETTE_DSMC__NSAMP; ++k)
-                        if (q[k] != 0)
-                            return couette_dsmc__why(msg, len, COUETTE_DSMC_EFORMAT,
-                                                     "sampled moments of batch %d, species %d: the y = +L/2 entry is not zero", b, sp);
-                    continue;
-                }
-                if (!(n0 >= 0 && n0 <= want && n0 == floor(n0)))
-                    return couette_dsmc__why(msg, len, COUETTE_DSMC_EFORMAT,
-                                             "sampled count %g of batch %d, species %d, layer %d: not a whole number in [0, %g]", n0, b, sp, I, want);
-                tot += n0;
-                if (!(couette_dsmc__within(q[1], b1) && couette_dsmc__within(q[2], b1) && couette_dsmc__within(q[3], b1) &&
-                      couette_dsmc__within(q[4], b2) && q[4] >= z && couette_dsmc__within(q[5], b2) && q[5] >= z &&
-                      couette_dsmc__within(q[6], b2) && q[6] >= z && couette_dsmc__within(q[7], b2) &&
-                      couette_dsmc__within(q[8], b2) && couette_dsmc__within(q[9], b2) &&
-                      couette_dsmc__within(q[10], b3) && couette_dsmc__within(q[11], b3)))
-                    return couette_dsmc__why(msg, len, COUETTE_DSMC_EFORMAT,
-                                             "sampled moments of batch %d, species %d, layer %d: not finite or beyond what %g samples can add up to",
-                                             b, sp, I, n0);
-            }
-            if (want <= 9007199254740992.0 ? tot != want : !(COUETTE_DSMC_FABS(tot - want) <= 1e-9 * want))
+            double tot;
+            switch (couette_dsmc__samp_bad(q, M, want, vcap, &I, &tot)) {
+            case COUETTE_DSMC__SAMP_TOP:
+                return couette_dsmc__why(msg, len, COUETTE_DSMC_EFORMAT,
+                                         "sampled moments of batch %d, species %d: the y = +L/2 entry is not zero", b, sp);
+            case COUETTE_DSMC__SAMP_COUNT:
+                return couette_dsmc__why(msg, len, COUETTE_DSMC_EFORMAT,
+                                         "sampled count %g of batch %d, species %d, layer %d: not a whole number in [0, %g]",
+                                         q[(size_t)I * COUETTE_DSMC__NSAMP], b, sp, I, want);
+            case COUETTE_DSMC__SAMP_MOMENTS:
+                return couette_dsmc__why(msg, len, COUETTE_DSMC_EFORMAT,
+                                         "sampled moments of batch %d, species %d, layer %d: not finite or beyond what %g samples can add up to",
+                                         b, sp, I, q[(size_t)I * COUETTE_DSMC__NSAMP]);
+            case COUETTE_DSMC__SAMP_TOTAL:
                 return couette_dsmc__why(msg, len, COUETTE_DSMC_EFORMAT,
                                          "sampled counts of batch %d, species %d sum to %.17g, not N x samples = %.17g", b, sp, tot, want);
+            default: break;
+            }
         }
 
     /* Derived from the particles, recomputed in s by the stepper's code (the tally

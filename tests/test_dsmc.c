@@ -1244,6 +1244,48 @@ static void test_replicas(void)
         CHECK(couette_dsmc_measure_replicas(&c, blk, 0, 0.5, &bb) == COUETTE_DSMC_EINVAL, "R = 0");
         CHECK(couette_dsmc_measure_replicas(&c, blk, R, 0.5, &bb) == COUETTE_DSMC_OK, "restored");
     }
+    {   /* finite but impossible blocks: a sum no capped velocities reach (it had given
+           "measured" Inf and NaN), layer counts that do not add up to N x samples, the
+           y = +L/2 row; then random corruptions, each refused or measured finite */
+        const size_t rows = ((size_t)c.layers + 1) * 12, m0 = (size_t)c.batches;
+        const double hostile[] = {1e300, -1e300, 1e30, -1e30, NAN, INFINITY, -1.0, 0.5, 0.0, 3.0, 1e12};
+        couette_dsmc_cell *cells = malloc(sizeof *cells * (size_t)c.layers);
+        unsigned long long x = 12345;
+        int i, refused = 0, accepted = 0, bad = 0;
+        double keep;
+        keep = blk[m0 + 12 * 3 + 10]; blk[m0 + 12 * 3 + 10] = 1e300;
+        CHECK(couette_dsmc_measure_replicas(&c, blk, R, 0.5, &bb) == COUETTE_DSMC_EFORMAT, "a heat-flux sum of 1e300");
+        blk[m0 + 12 * 3 + 10] = keep;
+        blk[m0 + 12 * 3] += 1;
+        CHECK(couette_dsmc_measure_replicas(&c, blk, R, 0.5, &bb) == COUETTE_DSMC_EFORMAT, "a layer count one too many");
+        blk[m0 + 12 * 3] -= 1;
+        blk[m0 + rows + 12 * (size_t)c.layers + 2] = 1.0;
+        CHECK(couette_dsmc_measure_replicas(&c, blk, R, 0.5, &bb) == COUETTE_DSMC_EFORMAT, "the y = +L/2 row");
+        blk[m0 + rows + 12 * (size_t)c.layers + 2] = 0.0;
+        for (i = 0; i < 600 && cells; ++i) {
+            size_t at;
+            int st;
+            x = x * 6364136223846793005ULL + 1442695040888963407ULL;
+            at = (size_t)(x >> 33) % (n * R);
+            keep = blk[at];
+            blk[at] = (x >> 20) % 4 ? hostile[(x >> 8) % (sizeof hostile / sizeof *hostile)] : keep * (1 + 1e-3);
+            st = couette_dsmc_measure_replicas(&c, blk, R, 0.5, &bb);
+            if (st == COUETTE_DSMC_EFORMAT) ++refused;
+            else if (st == COUETTE_DSMC_OK) {
+                ++accepted;
+                for (k = 0; k < NEST; ++k)
+                    if (est(&bb, k)->ok && !(isfinite(est(&bb, k)->value) && isfinite(est(&bb, k)->err))) ++bad;
+                if (couette_dsmc_profile_replicas(&c, blk, R, 1 + (int)(x & 1), -1, 1, cells) == COUETTE_DSMC_OK)
+                    for (k = 0; k < c.layers; ++k)
+                        if (!(isfinite(cells[k].n) && isfinite(cells[k].T) && isfinite(cells[k].Pxy) && isfinite(cells[k].qy))) ++bad;
+            } else ++bad;
+            blk[at] = keep;
+        }
+        CHECK(bad == 0 && refused > 0 && accepted > 0, "corrupted blocks: %d refused, %d measured, %d not finite or another status",
+              refused, accepted, bad);
+        CHECK(couette_dsmc_measure_replicas(&c, blk, R, 0.5, &bb) == COUETTE_DSMC_OK, "restored");
+        free(cells);
+    }
     free(blk); free(sum); free(two);
 }
 
