@@ -224,6 +224,75 @@ static void test_instant(void)
     CHECK(few > 0, "some layers had fewer than 2 impurity particles (%d)", few);
 }
 
+/* Every public entry point of couette_dsmc.h on bad arguments: NULL simulations,
+   outputs, buffers and configurations, species other than 1 and 2, batches, groups and
+   bulk fractions out of range, buffers one byte short, nothing to measure yet: a
+   status (or 0 / NULL for the plain getters), never a crash; and the state unchanged. */
+static void test_arguments(void)
+{
+    couette_dsmc_config c, bad;
+    couette_dsmc *s, *t = 0;
+    couette_dsmc_particles p;
+    couette_dsmc_bulk b;
+    couette_dsmc_cell cell[20];
+    void *mem;
+    size_t n, ck;
+    double *blk;
+    unsigned char *img;
+    uint64_t g = 7, i = 7;
+    int fails = 0;
+    g_group = "arguments";
+    couette_dsmc_config_default(&c);
+    c.N2 = c.N1 = 2000; c.layers = 20; c.L = 2; c.t_transient = 0.02; c.t_average = 0.2; c.batches = 2; c.dt = 0.01;
+    bad = c; bad.layers = 0;
+    s = make(&c, &mem);
+    if (!s) { CHECK(0, "init"); return; }
+    n = couette_dsmc_samples_size(&c); ck = couette_dsmc_checkpoint_size(s);
+    blk = malloc(sizeof *blk * n); img = malloc(ck);
+    if (!blk || !img) { CHECK(0, "memory"); free(mem); free(blk); free(img); return; }
+    fails += couette_dsmc_advance(0, 10) != 0 || couette_dsmc_advance(s, -5) != 0 || couette_dsmc_advance(s, 0) != 0 ||
+             couette_dsmc_step_count(s) != 0;
+    fails += couette_dsmc_step_count(0) != 0 || couette_dsmc_total_steps(0) != 0 || couette_dsmc_time(0) != 0 ||
+             couette_dsmc_get_config(0) != 0 || couette_dsmc_checkpoint_size(0) != 0;
+    couette_dsmc_collisions(0, &g, &i);
+    couette_dsmc_collisions(s, 0, 0);
+    fails += g != 0 || i != 0;
+    fails += couette_dsmc_get_particles(0, 2, &p) != COUETTE_DSMC_EINVAL || couette_dsmc_get_particles(s, 0, &p) != COUETTE_DSMC_EINVAL ||
+             couette_dsmc_get_particles(s, 3, &p) != COUETTE_DSMC_EINVAL || couette_dsmc_get_particles(s, 2, 0) != COUETTE_DSMC_EINVAL;
+    fails += couette_dsmc_cells(0, 1) != 0 || couette_dsmc_cells(s, 0) != 0 || couette_dsmc_cells(s, 3) != 7;
+    /* nothing sampled yet */
+    fails += couette_dsmc_measure(s, 0.5, &b) != COUETTE_DSMC_ESTATE || couette_dsmc_profile(s, 2, -1, 1, cell) != COUETTE_DSMC_ESTATE;
+    run_all(s);
+    fails += couette_dsmc_profile(0, 2, -1, 1, cell) != COUETTE_DSMC_EINVAL || couette_dsmc_profile(s, 3, -1, 1, cell) != COUETTE_DSMC_EINVAL ||
+             couette_dsmc_profile(s, 2, c.batches, 1, cell) != COUETTE_DSMC_EINVAL ||
+             couette_dsmc_profile(s, 2, -2, 1, cell) != COUETTE_DSMC_EINVAL || couette_dsmc_profile(s, 2, -1, 0, cell) != COUETTE_DSMC_EINVAL ||
+             couette_dsmc_profile(s, 2, -1, 1, 0) != COUETTE_DSMC_EINVAL || couette_dsmc_profile(s, 1, 1, 3, cell) != COUETTE_DSMC_OK;
+    fails += couette_dsmc_measure(0, 0.5, &b) != COUETTE_DSMC_EINVAL || couette_dsmc_measure(s, 0.5, 0) != COUETTE_DSMC_EINVAL ||
+             couette_dsmc_measure(s, 0.0, &b) != COUETTE_DSMC_EINVAL || couette_dsmc_measure(s, 1.5, &b) != COUETTE_DSMC_EINVAL ||
+             couette_dsmc_measure(s, NAN, &b) != COUETTE_DSMC_EINVAL || couette_dsmc_measure(s, 1.0, &b) != COUETTE_DSMC_OK;
+    fails += couette_dsmc_samples_size(0) != 0 || couette_dsmc_samples_size(&bad) != 0 ||
+             couette_dsmc_samples_get(0, blk, n) != COUETTE_DSMC_EINVAL || couette_dsmc_samples_get(s, 0, n) != COUETTE_DSMC_EINVAL ||
+             couette_dsmc_samples_get(s, blk, n) != COUETTE_DSMC_OK;
+    fails += couette_dsmc_measure_replicas(0, blk, 1, 0.5, &b) != COUETTE_DSMC_EINVAL ||
+             couette_dsmc_measure_replicas(&c, 0, 1, 0.5, &b) != COUETTE_DSMC_EINVAL ||
+             couette_dsmc_measure_replicas(&c, blk, 1, 0.5, 0) != COUETTE_DSMC_EINVAL ||
+             couette_dsmc_measure_replicas(&bad, blk, 1, 0.5, &b) != COUETTE_DSMC_EINVAL ||
+             couette_dsmc_measure_replicas(&c, blk, 1, -0.5, &b) != COUETTE_DSMC_EINVAL;
+    fails += couette_dsmc_profile_replicas(0, blk, 1, 2, -1, 1, cell) != COUETTE_DSMC_EINVAL ||
+             couette_dsmc_profile_replicas(&c, 0, 1, 2, -1, 1, cell) != COUETTE_DSMC_EINVAL ||
+             couette_dsmc_profile_replicas(&c, blk, 0, 2, -1, 1, cell) != COUETTE_DSMC_EINVAL ||
+             couette_dsmc_profile_replicas(&bad, blk, 1, 2, -1, 1, cell) != COUETTE_DSMC_EINVAL ||
+             couette_dsmc_profile_replicas(&c, blk, 1, 2, -1, 1, 0) != COUETTE_DSMC_EINVAL ||
+             couette_dsmc_profile_replicas(&c, blk, 1, 2, -1, 1, cell) != COUETTE_DSMC_OK;
+    fails += couette_dsmc_checkpoint_save(0, img, ck) != COUETTE_DSMC_EINVAL || couette_dsmc_checkpoint_save(s, 0, ck) != COUETTE_DSMC_EINVAL ||
+             couette_dsmc_checkpoint_save(s, img, ck - 1) != COUETTE_DSMC_EINVAL || couette_dsmc_checkpoint_save(s, img, ck) != COUETTE_DSMC_OK;
+    fails += couette_dsmc_init(0, 1 << 20, &c, 0, 0, &t) != COUETTE_DSMC_EINVAL || couette_dsmc_init(img, ck, 0, 0, 0, &t) != COUETTE_DSMC_EINVAL ||
+             couette_dsmc_init(img, ck, &c, 0, 0, 0) != COUETTE_DSMC_EINVAL || couette_dsmc_init(img, ck, &bad, 0, 0, &t) != COUETTE_DSMC_EINVAL ||
+             t != 0;
+    CHECK(fails == 0, "%d calls with bad arguments gave another status than documented", fails);
+    free(mem); free(blk); free(img);
+}
+
 /* The mean temperature at equilibrium between walls at T_w, from R independent runs
    (their scatter is the error). Relaxations resample velocities without conserving
    energy exactly, so each run's energy random-walks between wall contacts, on a time
@@ -1442,6 +1511,7 @@ int main(int argc, char **argv)
     test_walls();
     test_equilibrium();
     test_instant();
+    test_arguments();
     test_equilibrium_temperature();
     test_few_per_layer();
     test_step_moments();
