@@ -269,7 +269,8 @@ static void test_arguments(void)
              couette_dsmc_profile(s, 2, -1, 1, 0) != COUETTE_DSMC_EINVAL || couette_dsmc_profile(s, 1, 1, 3, cell) != COUETTE_DSMC_OK;
     fails += couette_dsmc_measure(0, 0.5, &b) != COUETTE_DSMC_EINVAL || couette_dsmc_measure(s, 0.5, 0) != COUETTE_DSMC_EINVAL ||
              couette_dsmc_measure(s, 0.0, &b) != COUETTE_DSMC_EINVAL || couette_dsmc_measure(s, 1.5, &b) != COUETTE_DSMC_EINVAL ||
-             couette_dsmc_measure(s, NAN, &b) != COUETTE_DSMC_EINVAL || couette_dsmc_measure(s, 1.0, &b) != COUETTE_DSMC_OK;
+             couette_dsmc_measure(s, NAN, &b) != COUETTE_DSMC_EINVAL || couette_dsmc_measure(s, 1.0, &b) != COUETTE_DSMC_OK ||
+             couette_dsmc_measure(s, 0.15, &b) != COUETTE_DSMC_EINVAL;   /* 3 layers: too few for the fits */
     fails += couette_dsmc_samples_size(0) != 0 || couette_dsmc_samples_size(&bad) != 0 ||
              couette_dsmc_samples_get(0, blk, n) != COUETTE_DSMC_EINVAL || couette_dsmc_samples_get(s, 0, n) != COUETTE_DSMC_EINVAL ||
              couette_dsmc_samples_get(s, blk, n) != COUETTE_DSMC_OK;
