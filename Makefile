@@ -174,7 +174,7 @@ bench-versions:
 coverage:
 	@CC="$(CC)" NATIVE="$(NATIVE)" sh tests/coverage.sh
 # coverage-guided fuzzing by hand (clang with libFuzzer; make test runs a fixed number
-# of inputs of each target): FUZZ = checkpoint, points, options or manifest, FUZZ_TIME s
+# of inputs of each target): FUZZ = checkpoint, points, options, manifest or blocks, FUZZ_TIME s
 FUZZ ?= checkpoint
 FUZZ_TIME ?= 600
 fuzz:

@@ -13,7 +13,12 @@
      points      the input is a --sweep points file for couette-sim's parser;
      options     the input is a command line, its words separated by NUL bytes;
      manifest    the input is a replica-set manifest (couette-sim --replicas), its
-                 checksum recomputed likewise.
+                 checksum recomputed likewise;
+     blocks      the input is a manifest (its checksum recomputed) giving a
+                 configuration and R, then R sample blocks of it (doubles, as
+                 couette_dsmc_samples_get writes them): measured and profiled, each
+                 refused with a status or measured finite (every estimate it calls
+                 measured, every cell of the profiles).
    An accepted points file must give sane points (tests/points_ok.h: configurations
    couette_dsmc_config_check accepts, with error bars, no file names of their own),
    with safe names unique ignoring case, and a refused one a printable reason that
@@ -159,6 +164,43 @@ static void fuzz_manifest(const uint8_t *data, size_t size)
     }
 }
 
+static void fuzz_blocks(const uint8_t *data, size_t size)
+{
+    couette_dsmc_config c;
+    unsigned char m[MANIFEST_SIZE];
+    char msg[512];
+    double *blocks;
+    couette_dsmc_bulk b;
+    couette_dsmc_cell *cells;
+    size_t n;
+    int R = 0, st, k, sp;
+    if (size < MANIFEST_SIZE) return;
+    memcpy(m, data, MANIFEST_SIZE);
+    put64(m + MANIFEST_SIZE - 8, fnv1a(m, MANIFEST_SIZE - 8));
+    if (manifest_decode(m, MANIFEST_SIZE, 1, &c, &R, msg, sizeof msg) != 0) return;
+    n = couette_dsmc_samples_size(&c);
+    if (n == 0 || (size - MANIFEST_SIZE) != (size_t)R * n * sizeof(double) || c.layers > 4096) return;
+    blocks = (double *)malloc((size - MANIFEST_SIZE) + 1);
+    cells = (couette_dsmc_cell *)malloc(sizeof *cells * (size_t)c.layers);
+    FUZZ_CHECK(blocks && cells);
+    memcpy(blocks, data + MANIFEST_SIZE, size - MANIFEST_SIZE);
+    st = couette_dsmc_measure_replicas(&c, blocks, R, 0.5, &b);
+    FUZZ_CHECK(st == COUETTE_DSMC_OK || st == COUETTE_DSMC_EFORMAT || st == COUETTE_DSMC_EINVAL || st == COUETTE_DSMC_ESTATE);
+    if (st == COUETTE_DSMC_OK) {
+        const couette_dsmc_estimate *e[] = {&b.a, &b.gamma, &b.chi, &b.n1_n2, &b.u1_minus_u2, &b.eta1, &b.N1, &b.M1, &b.lambda1,
+                                            &b.phi1, &b.eta, &b.lambda, &b.phi, &b.a_spread, &b.gamma_spread, &b.p2_spread, &b.p1_spread};
+        for (k = 0; k < (int)(sizeof e / sizeof *e); ++k)
+            if (e[k]->ok) FUZZ_CHECK(isfinite(e[k]->value) && isfinite(e[k]->err) && e[k]->err >= 0);
+    }
+    for (sp = 1; sp <= 2; ++sp)
+        if (couette_dsmc_profile_replicas(&c, blocks, R, sp, -1, 1, cells) == COUETTE_DSMC_OK)
+            for (k = 0; k < c.layers; ++k)
+                FUZZ_CHECK(isfinite(cells[k].n) && isfinite(cells[k].ux) && isfinite(cells[k].T) && isfinite(cells[k].Pxx) &&
+                           isfinite(cells[k].Pxy) && isfinite(cells[k].qx) && isfinite(cells[k].qy));
+    free(blocks);
+    free(cells);
+}
+
 static void (*g_target)(const uint8_t *, size_t);
 
 int LLVMFuzzerInitialize(int *argc, char ***argv);
@@ -171,8 +213,9 @@ int LLVMFuzzerInitialize(int *argc, char ***argv)
     else if (!strcmp(t, "points")) g_target = fuzz_points;
     else if (!strcmp(t, "options")) g_target = fuzz_options;
     else if (!strcmp(t, "manifest")) g_target = fuzz_manifest;
+    else if (!strcmp(t, "blocks")) g_target = fuzz_blocks;
     else {
-        fprintf(stderr, "fuzz_lib: set COUETTE_FUZZ to checkpoint, points, options or manifest\n");
+        fprintf(stderr, "fuzz_lib: set COUETTE_FUZZ to checkpoint, points, options, manifest or blocks\n");
         exit(2);
     }
     return 0;
@@ -215,8 +258,29 @@ static int put_file(const char *dir, const char *name, const void *b, size_t n)
     return fclose(f) != 0;
 }
 
+/* the finished run of system i's replica r: its sample block into blk (n doubles) */
+static int seed_block(int i, int r, double *blk, size_t n)
+{
+    couette_dsmc_config c;
+    couette_dsmc *s;
+    size_t m;
+    void *mem;
+    int st;
+    seed_config(i, &c);
+    c.seed = couette_dsmc_replica_seed(c.seed, r);
+    m = couette_dsmc_memory_size(&c);
+    mem = malloc(m);
+    if (!mem || couette_dsmc_init(mem, m, &c, 0, 0, &s) != COUETTE_DSMC_OK) { free(mem); return 1; }
+    while (couette_dsmc_advance(s, 1000) > 0) {}
+    st = couette_dsmc_samples_get(s, blk, n) != COUETTE_DSMC_OK;
+    free(mem);
+    return st;
+}
+
 /* fuzz_lib_seeds DIR: DIR/checkpoint/ images of the six systems at steps 0, 5 and 40,
-   DIR/manifest/ their manifests (R = 1, 3), DIR/points/ and DIR/options/ a few lines */
+   DIR/manifest/ their manifests (R = 1, 3), DIR/blocks/ their manifests (R = 1, 2)
+   followed by their finished replicas' sample blocks, DIR/points/ and DIR/options/ a
+   few lines */
 int main(int argc, char **argv)
 {
     static const char points[] =
@@ -246,6 +310,19 @@ int main(int argc, char **argv)
             snprintf(sub, sizeof sub, "%s/manifest", argv[1]);
             snprintf(name, sizeof name, "system%d_R%d", i, j);
             if (put_file(sub, name, man, sizeof man)) return 1;
+        }
+        for (j = 1; j <= 2; ++j) {
+            const size_t nb = couette_dsmc_samples_size(&c);
+            unsigned char *f = (unsigned char *)malloc(MANIFEST_SIZE + (size_t)j * nb * sizeof(double));
+            int r;
+            if (!f) return 1;
+            manifest_encode(f, &c, j);
+            for (r = 0; r < j; ++r)
+                if (seed_block(i, r, (double *)(void *)(f + MANIFEST_SIZE) + (size_t)r * nb, nb)) return 1;
+            snprintf(sub, sizeof sub, "%s/blocks", argv[1]);
+            snprintf(name, sizeof name, "system%d_R%d", i, j);
+            if (put_file(sub, name, f, MANIFEST_SIZE + (size_t)j * nb * sizeof(double))) return 1;
+            free(f);
         }
         m = couette_dsmc_memory_size(&c);
         mem = malloc(m);

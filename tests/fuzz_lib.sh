@@ -2,7 +2,7 @@
 # tests/fuzz_lib.c under libFuzzer, AddressSanitizer and UndefinedBehaviorSanitizer,
 # seeded with valid inputs (images of six small systems at three steps each, their
 # manifests, a points file and a command line). Needs clang with libFuzzer (FUZZCC).
-#   sh tests/fuzz_lib.sh                 make test: each of the four targets for a fixed
+#   sh tests/fuzz_lib.sh                 make test: each of the five targets for a fixed
 #                                        number of inputs from its seeds (-seed=1; the
 #                                        inputs still differ a little between runs), in a
 #                                        temporary folder; closes with "N passed, N failed"
@@ -21,7 +21,7 @@ FUZZCC=${FUZZCC:-clang}
 # fuzz TARGET ARGS...: the fuzzer (./fuzz, in the current folder) on TARGET
 fuzz() {
     t=$1; shift
-    case $t in checkpoint) len=65536 ;; points) len=8192 ;; *) len=4096 ;; esac
+    case $t in checkpoint) len=65536 ;; points | blocks) len=8192 ;; *) len=4096 ;; esac
     COUETTE_FUZZ=$t ./fuzz -max_len="$len" -timeout=20 -rss_limit_mb=4096 -print_final_stats=1 "$@"
 }
 # can_fuzz: whether the compiler builds a libFuzzer program with the fuzzer's sanitizers
@@ -32,7 +32,7 @@ can_fuzz() {
 # build DIR: DIR/fuzz (the fuzzer) and DIR/seeds/TARGET/ (its seeds); 1 if the compiler
 # cannot build a libFuzzer program
 build() {
-    mkdir -p "$1/seeds/checkpoint" "$1/seeds/points" "$1/seeds/options" "$1/seeds/manifest"
+    mkdir -p "$1/seeds/checkpoint" "$1/seeds/points" "$1/seeds/options" "$1/seeds/manifest" "$1/seeds/blocks"
     $FUZZCC -O1 -std=c99 -DFUZZ_MAKE_SEEDS -pthread -o "$1/seeds-gen" tests/fuzz_lib.c -lm || return 1
     "$1/seeds-gen" "$1/seeds" || return 1
     $FUZZCC -O1 -g -std=c99 -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined \
@@ -50,7 +50,7 @@ if [ $# -eq 0 ]; then
     trap 'rm -rf "$T"' EXIT
     build "$T" || { echo "fuzz_lib: cannot build tests/fuzz_lib.c"; echo "0 passed, 1 failed"; exit 1; }
     pass=0; fail=0
-    for t in checkpoint:50000 points:200000 options:200000 manifest:200000; do
+    for t in checkpoint:50000 points:200000 options:200000 manifest:200000 blocks:20000; do
         name=${t%%:*}; runs=${t##*:}
         mkdir "$T/corpus-$name"
         if (cd "$T" && fuzz "$name" -runs="$runs" -seed=1 "corpus-$name" "seeds/$name" >"log-$name" 2>&1); then
@@ -70,8 +70,8 @@ fi
 name=$1
 SECS=${2:-600}
 case $name in
-checkpoint | points | options | manifest) ;;
-*) echo "fuzz_lib.sh: no target '$name' (checkpoint, points, options, manifest)" >&2; exit 2 ;;
+checkpoint | points | options | manifest | blocks) ;;
+*) echo "fuzz_lib.sh: no target '$name' (checkpoint, points, options, manifest, blocks)" >&2; exit 2 ;;
 esac
 O=$root/build/fuzz
 mkdir -p "$O/$name"
