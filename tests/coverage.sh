@@ -6,7 +6,7 @@
 # source of every line no program ran. A tool for finding untested paths (make
 # coverage), not a test: it asserts nothing. Needs gcc and gcov (GCOV=gcov-12, ...).
 #   sh tests/coverage.sh
-# On 2026-12-20: couette.h 650 of 652 lines, couette_dsmc.h 1475 of 1478. Never run:
+# On 2026-12-20: couette.h 651 of 653 lines, couette_dsmc.h 1487 of 1490. Never run:
 # the impurity solver's re-evaluation at its root (run by the full test_solver, not its
 # quick size), the Boltzmann mode's "too many particles" refusal (unreachable within the
 # other limits: N <= 2e9 and M <= 1e7 keep the lists' indices below 2^31), the scalar
