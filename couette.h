@@ -2789,7 +2789,7 @@ COUETTE_DEF int couette_impurity_solve(const couette_system *s, double a, couett
 static int couette__gas_at_gamma(int d, double alpha22, double gamma, const couette_options *o,
                                  couette__gasgam *g, double *a)
 {
-    double zeta = 0.5 * (1.0 - alpha22), a2;
+    double zeta = 0.5 * (1.0 - alpha22), a2, root;
     int st;
     if (gamma == 0.0) {
         couette__gas_at_zero(d, zeta, g);
@@ -2813,8 +2813,9 @@ static int couette__gas_at_gamma(int d, double alpha22, double gamma, const coue
        too (gamma ~ 3e5 reaches it at alpha22 = 0.9); the allowance is a(gamma)'s
        rounding, so that the gamma couette_gas_solve returns at a = COUETTE_SHEAR_MAX
        maps back */
-    if (COUETTE_SQRT(a2) > COUETTE_SHEAR_MAX * (1.0 + 1e-12)) return COUETTE_EDOMAIN;
-    *a = COUETTE_SQRT(a2);
+    root = COUETTE_SQRT(a2);
+    if (root > COUETTE_SHEAR_MAX * (1.0 + 1e-12)) return COUETTE_EDOMAIN;
+    *a = root;
     return st;
 }
 

@@ -2873,6 +2873,12 @@ COUETTE_DSMC_DEF int couette_dsmc_samples_get(const couette_dsmc *s, double *blo
     return COUETTE_DSMC_OK;
 }
 
+/* |x| <= bound, x finite (NaN fails) */
+static int couette_dsmc__within(double x, double bound)
+{
+    return COUETTE_DSMC__FINITE(x) && COUETTE_DSMC_FABS(x) <= bound;
+}
+
 /* A cap on every velocity component that no run comes near: thermal speeds are
    sqrt(T/m) (at most ~100 v0 even at mu = 1e-4 and a few T_w), the walls move at U/2.
    Input is held to it because huge but finite velocities overflow the moments (v^2
@@ -2880,11 +2886,6 @@ COUETTE_DSMC_DEF int couette_dsmc_samples_get(const couette_dsmc *s, double *blo
    the positions and the layer index, and grow g_max past what the NTC candidate count
    (a long) can hold; and sampled sums beyond what capped velocities can add up to
    overflow the measurement. */
-static int couette_dsmc__within(double x, double bound)
-{
-    return COUETTE_DSMC__FINITE(x) && COUETTE_DSMC_FABS(x) <= bound;
-}
-
 static double couette_dsmc__vcap(const couette_dsmc_config *c)
 {
     return 1e6 * (1.0 + c->U) < 1e300 ? 1e6 * (1.0 + c->U) : 1e300;
@@ -2903,14 +2904,9 @@ static int couette_dsmc__samp_bad(const double *q, int M, double want, double vc
 {
     int I, k;
     *tot = 0;
-    for (I = 0; I <= M; ++I, q += COUETTE_DSMC__NSAMP) {
+    for (I = 0; I < M; ++I, q += COUETTE_DSMC__NSAMP) {
         const double n0 = q[0], b1 = 2 * n0 * vcap, b2 = 4 * b1 * vcap, b3 = 24 * b2 * vcap, z = -1e-12 * b2;
         *row = I;
-        if (I == M) {
-            for (k = 0; k < COUETTE_DSMC__NSAMP; ++k)
-                if (q[k] != 0) return COUETTE_DSMC__SAMP_TOP;
-            continue;
-        }
         if (!(n0 >= 0 && n0 <= want && n0 == floor(n0))) return COUETTE_DSMC__SAMP_COUNT;
         *tot += n0;
         if (!(couette_dsmc__within(q[1], b1) && couette_dsmc__within(q[2], b1) && couette_dsmc__within(q[3], b1) &&
@@ -2920,6 +2916,9 @@ static int couette_dsmc__samp_bad(const double *q, int M, double want, double vc
               couette_dsmc__within(q[10], b3) && couette_dsmc__within(q[11], b3)))
             return COUETTE_DSMC__SAMP_MOMENTS;
     }
+    *row = M;                                     /* q: the y = +L/2 row */
+    for (k = 0; k < COUETTE_DSMC__NSAMP; ++k)
+        if (q[k] != 0) return COUETTE_DSMC__SAMP_TOP;
     if (want <= 9007199254740992.0 ? *tot != want : !(COUETTE_DSMC_FABS(*tot - want) <= 1e-9 * want))
         return COUETTE_DSMC__SAMP_TOTAL;
     return 0;
@@ -3143,7 +3142,6 @@ static int couette_dsmc__same_off(const size_t *got, const size_t *want, int n, 
     return COUETTE_DSMC_OK;
 }
 
-/* |x| <= bound, x finite (NaN fails) */
 /* Copies the image img (block only; its header already in s) into s and checks it
    against what init and advance can build, with one pass over the particles; the
    derived arrays are recomputed in s (equal to img's when it passes). The image's
