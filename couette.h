@@ -16,6 +16,9 @@
      only; compiles as C++11 and later too, with the same results. The library keeps
      no global mutable state, allocates nothing, never prints and never exits: it is
      thread-safe and reentrant.
+     Its libm calls go through macros a host may define before the implementation:
+     COUETTE_EXP, COUETTE_EXPM1, COUETTE_LOG, COUETTE_SQRT, COUETTE_FABS, COUETTE_POW
+     (tests/test_overrides.sh checks that no call bypasses them).
 
    WHAT IT COMPUTES (d = 2 disks, d = 3 spheres)
      host gas   zeta* = (1 - alpha22)/2, the threshold shear rate a_th (III.15), the

@@ -16,6 +16,11 @@
      (SSE2), four or eight where the build targets AVX2 or AVX-512F;
      COUETTE_DSMC_NO_SIMD selects the scalar loop, which gives bitwise the same
      results.
+     Its libm and libc calls go through macros a host may define before the
+     implementation: COUETTE_DSMC_EXP, _EXPM1, _LOG, _SQRT, _COS, _SIN, _FABS,
+     _FLOOR, _MEMCPY, _MEMSET, _MEMCMP and _VSNPRINTF (tests/test_overrides.sh
+     checks that no call bypasses them; compilers may still emit memcpy and memset
+     for struct copies).
 
          couette_dsmc_config c;
          couette_dsmc_config_default(&c);           the paper's Fig. 3 system
@@ -377,6 +382,7 @@ COUETTE_DSMC_DEF void couette_xoshiro256_fill(void *g, uint64_t *buf, size_t n);
 #define COUETTE_DSMC__GCC_DIAGNOSTIC_PUSHED 1
 #endif
 
+/* libm and libc calls go through these macros, so that hosts can substitute their own */
 #ifndef COUETTE_DSMC_EXP
 #define COUETTE_DSMC_EXP(x) exp(x)
 #endif
@@ -397,6 +403,9 @@ COUETTE_DSMC_DEF void couette_xoshiro256_fill(void *g, uint64_t *buf, size_t n);
 #endif
 #ifndef COUETTE_DSMC_FABS
 #define COUETTE_DSMC_FABS(x) fabs(x)
+#endif
+#ifndef COUETTE_DSMC_FLOOR
+#define COUETTE_DSMC_FLOOR(x) floor(x)
 #endif
 #ifndef COUETTE_DSMC_MEMCPY
 #define COUETTE_DSMC_MEMCPY(d, s, n) memcpy(d, s, n)
@@ -1070,10 +1079,10 @@ static double couette_dsmc__wall(couette_dsmc *s, int sp, double y0, double *vx,
     if (c->boundary == COUETTE_DSMC_PERIODIC) {
         if (mid) {
             double ym = y0 + *vy * half;
-            ym -= c->L * floor((ym + h) / c->L);
+            ym -= c->L * COUETTE_DSMC_FLOOR((ym + h) / c->L);
             mid[0] = couette_dsmc__clamp(ym, h); mid[1] = *vx; mid[2] = *vy; mid[3] = *vz;
         }
-        y -= c->L * floor((y + h) / c->L);
+        y -= c->L * COUETTE_DSMC_FLOOR((y + h) / c->L);
         return couette_dsmc__clamp(y, h);
     }
     for (k = 0; k < 16 && (y > h || y < -h); ++k) {
@@ -2907,7 +2916,7 @@ static int couette_dsmc__samp_bad(const double *q, int M, double want, double vc
     for (I = 0; I < M; ++I, q += COUETTE_DSMC__NSAMP) {
         const double n0 = q[0], b1 = 2 * n0 * vcap, b2 = 4 * b1 * vcap, b3 = 24 * b2 * vcap, z = -1e-12 * b2;
         *row = I;
-        if (!(n0 >= 0 && n0 <= want && n0 == floor(n0))) return COUETTE_DSMC__SAMP_COUNT;
+        if (!(n0 >= 0 && n0 <= want && n0 == COUETTE_DSMC_FLOOR(n0))) return COUETTE_DSMC__SAMP_COUNT;
         *tot += n0;
         if (!(couette_dsmc__within(q[1], b1) && couette_dsmc__within(q[2], b1) && couette_dsmc__within(q[3], b1) &&
               couette_dsmc__within(q[4], b2) && q[4] >= z && couette_dsmc__within(q[5], b2) && q[5] >= z &&

@@ -1,0 +1,39 @@
+/* Both implementations with every libm and libc call they make routed to a host's own
+   functions (the overridable macros of couette.h and couette_dsmc.h), defined in
+   tests/test_overrides.c. tests/test_overrides.sh checks that this unit's object
+   references none of libm's functions, nor the libc ones the macros cover: no call
+   bypasses a macro. */
+#include <stdarg.h>
+#include <stddef.h>
+
+double ovr_exp(double), ovr_expm1(double), ovr_log(double), ovr_sqrt(double);
+double ovr_fabs(double), ovr_pow(double, double), ovr_cos(double), ovr_sin(double);
+double ovr_floor(double);
+void *ovr_memcpy(void *, const void *, size_t);
+void *ovr_memset(void *, int, size_t);
+int ovr_memcmp(const void *, const void *, size_t);
+int ovr_vsnprintf(char *, size_t, const char *, va_list);
+
+#define COUETTE_EXP(x) ovr_exp(x)
+#define COUETTE_EXPM1(x) ovr_expm1(x)
+#define COUETTE_LOG(x) ovr_log(x)
+#define COUETTE_SQRT(x) ovr_sqrt(x)
+#define COUETTE_FABS(x) ovr_fabs(x)
+#define COUETTE_POW(x, y) ovr_pow(x, y)
+#define COUETTE_DSMC_EXP(x) ovr_exp(x)
+#define COUETTE_DSMC_EXPM1(x) ovr_expm1(x)
+#define COUETTE_DSMC_LOG(x) ovr_log(x)
+#define COUETTE_DSMC_SQRT(x) ovr_sqrt(x)
+#define COUETTE_DSMC_COS(x) ovr_cos(x)
+#define COUETTE_DSMC_SIN(x) ovr_sin(x)
+#define COUETTE_DSMC_FABS(x) ovr_fabs(x)
+#define COUETTE_DSMC_FLOOR(x) ovr_floor(x)
+#define COUETTE_DSMC_MEMCPY(d, s, n) ovr_memcpy(d, s, n)
+#define COUETTE_DSMC_MEMSET(d, v, n) ovr_memset(d, v, n)
+#define COUETTE_DSMC_MEMCMP(a, b, n) ovr_memcmp(a, b, n)
+#define COUETTE_DSMC_VSNPRINTF(b, n, f, ap) ovr_vsnprintf(b, n, f, ap)
+
+#define COUETTE_IMPLEMENTATION
+#include "../couette.h"
+#define COUETTE_DSMC_IMPLEMENTATION
+#include "../couette_dsmc.h"

@@ -1,0 +1,111 @@
+/* The overridable libm and libc macros of both headers (tests/override_impl.c routes
+   every one of them here): each must be called, and a copy built with them must give
+   bitwise the results of the plain C copy (tests/cpp_ref.c) on the cases of
+   tests/cpp_cases.h, and round-trip and refuse a checkpoint alike.
+   tests/test_overrides.sh builds and runs this and checks override_impl.o's symbols. */
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include "../couette.h"
+#include "../couette_dsmc.h"
+#include "cpp_cases.h"
+#include "check.h"
+
+long cpp_ref_run(int part, double *v, long cap);
+
+enum { O_EXP, O_EXPM1, O_LOG, O_SQRT, O_FABS, O_POW, O_COS, O_SIN, O_FLOOR,
+       O_MEMCPY, O_MEMSET, O_MEMCMP, O_VSNPRINTF, O_N };
+static const char *const o_name[O_N] = {
+    "exp", "expm1", "log", "sqrt", "fabs", "pow", "cos", "sin", "floor",
+    "memcpy", "memset", "memcmp", "vsnprintf"
+};
+static long o_calls[O_N];
+
+double ovr_exp(double), ovr_expm1(double), ovr_log(double), ovr_sqrt(double);
+double ovr_fabs(double), ovr_pow(double, double), ovr_cos(double), ovr_sin(double);
+double ovr_floor(double);
+void *ovr_memcpy(void *, const void *, size_t);
+void *ovr_memset(void *, int, size_t);
+int ovr_memcmp(const void *, const void *, size_t);
+int ovr_vsnprintf(char *, size_t, const char *, va_list);
+
+double ovr_exp(double x) { ++o_calls[O_EXP]; return exp(x); }
+double ovr_expm1(double x) { ++o_calls[O_EXPM1]; return expm1(x); }
+double ovr_log(double x) { ++o_calls[O_LOG]; return log(x); }
+double ovr_sqrt(double x) { ++o_calls[O_SQRT]; return sqrt(x); }
+double ovr_fabs(double x) { ++o_calls[O_FABS]; return fabs(x); }
+double ovr_pow(double x, double y) { ++o_calls[O_POW]; return pow(x, y); }
+double ovr_cos(double x) { ++o_calls[O_COS]; return cos(x); }
+double ovr_sin(double x) { ++o_calls[O_SIN]; return sin(x); }
+double ovr_floor(double x) { ++o_calls[O_FLOOR]; return floor(x); }
+void *ovr_memcpy(void *d, const void *s, size_t n) { ++o_calls[O_MEMCPY]; return memcpy(d, s, n); }
+void *ovr_memset(void *d, int v, size_t n) { ++o_calls[O_MEMSET]; return memset(d, v, n); }
+int ovr_memcmp(const void *a, const void *b, size_t n) { ++o_calls[O_MEMCMP]; return memcmp(a, b, n); }
+int ovr_vsnprintf(char *b, size_t n, const char *f, va_list ap) { ++o_calls[O_VSNPRINTF]; return vsnprintf(b, n, f, ap); }
+
+/* a kinetic run with periodic walls (the floor of the wrap), saved, checked in full,
+   then refused with a reason once a particle is moved outside the channel */
+static void checkpoint_round_trip(void)
+{
+    couette_dsmc_config c;
+    couette_dsmc *sim = 0;
+    couette_dsmc_particles p;
+    size_t bytes, cb;
+    void *mem, *mem2, *buf;
+    char msg[256];
+    int st;
+    couette_dsmc_config_default(&c);
+    c.N2 = 2000; c.N1 = 500; c.layers = 20; c.t_transient = 0.5; c.t_average = 0.5; c.batches = 2;
+    c.boundary = COUETTE_DSMC_PERIODIC; c.U = 0; c.seed = 9;
+    bytes = couette_dsmc_memory_size(&c);
+    mem = malloc(bytes); mem2 = malloc(bytes);
+    CHECK(mem && mem2 && couette_dsmc_init(mem, bytes, &c, 0, 0, &sim) == COUETTE_DSMC_OK, "init");
+    if (!sim) { free(mem); free(mem2); return; }
+    couette_dsmc_advance(sim, 100);
+    cb = couette_dsmc_checkpoint_size(sim);
+    buf = malloc(cb);
+    CHECK(buf && couette_dsmc_checkpoint_save(sim, buf, cb) == COUETTE_DSMC_OK, "checkpoint saved");
+    if (buf) {
+        st = couette_dsmc_checkpoint_check(buf, cb, mem2, bytes, msg, sizeof msg);
+        CHECK(st == COUETTE_DSMC_OK, "checkpoint checked in full: %s (%s)", couette_dsmc_strerror(st), msg);
+        ((unsigned char *)buf)[cb / 2] ^= 0x40;
+        st = couette_dsmc_checkpoint_check(buf, cb, mem2, bytes, msg, sizeof msg);
+        CHECK(st != COUETTE_DSMC_OK && msg[0] != '\0', "a corrupted checkpoint refused with a reason (%s)", msg);
+    }
+    CHECK(couette_dsmc_get_particles(sim, 2, &p) == COUETTE_DSMC_OK && p.n == 2000, "particles");
+    free(buf); free(mem); free(mem2);
+}
+
+int main(void)
+{
+    static const char *const names[CASES_PARTS] = {
+        "special functions", "integrals", "gas", "impurity",
+        "DSMC kinetic d = 3", "DSMC kinetic d = 2", "DSMC Boltzmann"
+    };
+    const long cap = 200000;
+    double *a = (double *)malloc(cap * sizeof *a), *b = (double *)malloc(cap * sizeof *b);
+    const char **what = (const char **)malloc(cap * sizeof *what);
+    int part, k;
+    if (!a || !b || !what) { printf("0 passed, 1 failed\n"); return 1; }
+    for (part = 0; part < CASES_PARTS; ++part) {
+        long na, nb, i, bad = 0;
+        g_group = names[part];
+        na = cases_run(part, a, what, cap);
+        nb = cpp_ref_run(part, b, cap);
+        CHECK(na > 0 && na == nb && na <= cap, "%ld values with the overrides, %ld without", na, nb);
+        if (na != nb || na > cap) continue;
+        for (i = 0; i < na; ++i)
+            if (memcmp(&a[i], &b[i], sizeof a[i]) != 0 && bad++ < 5)
+                printf("   %s [%ld]: %a with the overrides, %a without\n", what[i], i, a[i], b[i]);
+        CHECK(bad == 0, "%ld of %ld values differ from the plain copy's", bad, na);
+    }
+    g_group = "checkpoints";
+    checkpoint_round_trip();
+    g_group = "every macro called";
+    for (k = 0; k < O_N; ++k) CHECK(o_calls[k] > 0, "%s: %ld calls", o_name[k], o_calls[k]);
+    free(a); free(b); free((void *)what);
+    printf("%d passed, %d failed\n", g_pass, g_fail);
+    return g_fail != 0;
+}
