@@ -1022,7 +1022,10 @@ static void couette_dsmc__model_fields(couette_dsmc *s)
         gr[I].fh = COUETTE_DSMC_EXP(-0.25 * zeta * dt);
         /* the centre u2 is estimated from N2 particles: its variance T2/N2 (per
            component) is taken off the draw, so that relaxation conserves the expected
-           energy exactly; without this it heats at a relative rate nu2/N2 per layer */
+           energy exactly; without this it heats at a relative rate nu2/N2 per layer.
+           Isotropic: taking off the centre's whole covariance tensor, as the impurity's
+           draw does, moved eta from +0.2/N to -0.5/N (examples/figures/validation.md,
+           particles per layer) */
         gr[I].sr = COUETTE_DSMC_SQRT(T2 * couette_dsmc__keep(s, 2, I));   /* m2 = 1 */
         gr[I].sxy = 0.0; gr[I].syy = gr[I].szz = gr[I].sr;
         if (c->N1 == 0) continue;
