@@ -95,9 +95,11 @@
    takes the bulk (the central fraction of the channel), builds s(y) = int nu2 dy
    from the measured fields, fits u_2x(s) and T_2(s) with polynomials of degree 4
    (as the paper), and gives a = du/ds, gamma = -(1/2m2) d^2T/ds^2 (their means over
-   the bulk, and their spread there, and that of p1, p2), chi, n1/n2, |u1 - u2| and eta1, N1, M1, lambda1,
-   phi1 (and the gas's eta, lambda, phi) from their definitions (III.26)-(III.28)
-   with the measured fluxes, fields and fitted gradients. Errors: batch means.
+   the bulk, and their spread there, and that of p1, p2), chi, n1/n2, the slip of
+   u1 on u2, and eta1, N1, M1, lambda1, phi1 (and the gas's eta, lambda, phi) from
+   their definitions (III.26)-(III.28) with the measured fluxes, fields and fitted
+   gradients. Errors: a jackknife over blocks of batches (blocking analysis), or
+   over replicas.
 */
 #ifndef COUETTE_DSMC_H
 #define COUETTE_DSMC_H
