@@ -47,7 +47,7 @@ TESTS := $(B)/test_c99 $(B)/test_c11 $(B)/test_sanitize $(B)/test_solver $(B)/te
          $(B)/test_dsmc $(B)/test_dsmc_c11_quick $(B)/test_dsmc_sanitize_quick \
          $(B)/test_payback $(B)/test_payback_energy $(B)/test_payback_none \
          $(B)/fuzz_checkpoint $(B)/fuzz_points tests/fuzz_lib.sh tests/cppcheck.sh tests/test_cli.sh tests/test_scale.sh \
-         tests/test_overrides.sh
+         tests/test_overrides.sh tests/test_coefficients.sh
 
 $(B)/test_c99: tests/test_couette.c $(HDR) $(TESTHDR) | $(B)
 	$(CC) $(CFLAGS) -std=c99 $(WARN) -o $@ $< $(LDLIBS)
@@ -108,10 +108,10 @@ $(B)/cpp_syntax.ok: tests/cpp_headers.cpp tests/test_cpp.cpp tests/cpp_cases.h t
 # the overridable libm and libc macros: an object with every one routed to the host's
 # functions must call none directly (tests/test_overrides.sh reads its symbols), and
 # give the plain copy's bits; built by $(CC) and by $(CLANG) for this CPU
-OVRTEST := tests/test_overrides.c tests/cpp_cases.h tests/check.h $(B)/cpp_ref.o $(HDR) $(DHDR)
-$(B)/override_impl.o: tests/override_impl.c $(HDR) $(DHDR) | $(B)
+OVRTEST := tests/test_overrides.c tests/override_fns.h tests/cpp_cases.h tests/check.h $(B)/cpp_ref.o $(HDR) $(DHDR)
+$(B)/override_impl.o: tests/override_impl.c tests/override_fns.h $(HDR) $(DHDR) | $(B)
 	$(CC) $(CFLAGS) -std=c99 $(WARN) -c -o $@ $<
-$(B)/override_impl_clang.o: tests/override_impl.c $(HDR) $(DHDR) | $(B)
+$(B)/override_impl_clang.o: tests/override_impl.c tests/override_fns.h $(HDR) $(DHDR) | $(B)
 	$(CLANG) $(CFLAGS) $(NATIVE) -std=c99 $(WARN) -c -o $@ $<
 $(B)/test_overrides: $(OVRTEST) $(B)/override_impl.o
 	$(CC) $(CFLAGS) -std=c99 $(WARN) -o $@ $< $(B)/override_impl.o $(B)/cpp_ref.o $(LDLIBS)
@@ -164,7 +164,7 @@ $(B)/fuzz_lib_syntax.ok: tests/fuzz_lib.c tests/particles_ok.h tests/points_ok.h
 	touch $@
 
 # tests/test_scale.sh runs the MPI build too: make test needs mpicc (CI installs it)
-test: $(B)/cpp_syntax.ok $(B)/bench_syntax.ok $(B)/fuzz_lib_syntax.ok $(B)/test_overrides $(B)/test_overrides_clang $(TESTS) $(B)/couette-sim $(B)/couette-sim-mpi $(B)/couette-sim-tsan
+test: $(B)/cpp_syntax.ok $(B)/bench_syntax.ok $(B)/fuzz_lib_syntax.ok $(B)/test_overrides $(B)/test_overrides_clang $(B)/coefficients $(TESTS) $(B)/couette-sim $(B)/couette-sim-mpi $(B)/couette-sim-tsan
 	@sh tests/run_all.sh $(TESTS)
 
 # ---- the paper's figures (gnuplot-nox; FIGURES_QUICK=1 for the few-minute version) ----

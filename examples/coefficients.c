@@ -184,7 +184,12 @@ int main(int argc, char **argv)
         if (info)
             fprintf(stderr, "# d=%d alpha22=%g: a_th=%.17g a_min=%.17g gamma_min=%.17g\n", s.d, s.alpha22,
                     couette_a_threshold(s.d, s.alpha22), am, gm);
-        if (npts < 0) { npts = parse_range("0:10:50", pts, MAX_POINTS); pts[0] = am > 0 ? am * (1 + 1e-9) : 0.0; kind = 0; }
+        if (npts < 0) {   /* the default: 50 shear rates evenly from just above a_min to 10 */
+            double a0 = am > 0 ? am * (1 + 1e-9) : 0.0;
+            npts = 50;
+            for (i = 0; i < npts; ++i) pts[i] = a0 + (10.0 - a0) * i / (npts - 1);
+            kind = 0;
+        }
     }
 
     print_header(gas_only);

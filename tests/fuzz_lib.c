@@ -277,6 +277,29 @@ static int seed_block(int i, int r, double *blk, size_t n)
     return st;
 }
 
+/* the command-line seed must be one the parser accepts (its fields as main splits
+   them), or the options target starts from refusals only (it had said --boundary,
+   which couette-sim does not have) */
+static int seed_refused(const char *opts, size_t size)
+{
+    char text[1024], *argv[65], msg[512];
+    int argc = 1, st;
+    size_t i, start = 0;
+    options o;
+    if (size > sizeof text) return 1;
+    memcpy(text, opts, size);              /* size counts the terminating 0 */
+    argv[0] = (char *)"couette-sim";
+    for (i = 0; i < size && argc < 64; ++i)
+        if (text[i] == 0) { argv[argc++] = text + start; start = i + 1; }
+    argv[argc] = 0;
+    options_default(&o);
+    msg[0] = 0;
+    st = parse_options(argc, argv, FROM_CLI, &o, msg, sizeof msg);
+    if (!st) st = options_finish(&o, FROM_CLI, msg, sizeof msg);
+    if (st) fprintf(stderr, "fuzz_lib_seeds: the command-line seed is refused: %s\n", msg);
+    return st != 0;
+}
+
 /* fuzz_lib_seeds DIR: DIR/checkpoint/ images of the six systems at steps 0, 5 and 40,
    DIR/manifest/ their manifests (R = 1, 3), DIR/blocks/ their manifests (R = 1, 2)
    followed by their finished replicas' sample blocks, DIR/points/ and DIR/options/ a
@@ -288,12 +311,13 @@ int main(int argc, char **argv)
         "--t-transient 1 --t-average 2 --batches 4\n\n--name b --model boltzmann --layers 20 --dt 0.01 "
         "--t-average 1 --batches 2 --replicas 2 --bulk 0.5 --macro 2 --seed 7\n";
     static const char opts[] =
-        "--alpha22\0" "0.8\0" "--d\0" "2\0" "--N2\0" "500\0" "--N1\0" "0\0" "--boundary\0" "periodic\0"
+        "--alpha22\0" "0.8\0" "--d\0" "2\0" "--N2\0" "500\0" "--N1\0" "0\0" "--layers\0" "20\0"
         "--t-average\0" "1e1\0" "--batches\0" "3\0" "--checkpoint\0" "x.ckpt\0" "--snapshot\0" "2:s.tsv\0"
         "--threads\0" "2\0" "--sample-every\0" "5\0" "--quiet";
     char sub[4096], name[64];
     int i, j;
     if (argc != 2) { fprintf(stderr, "usage: fuzz_lib_seeds DIR\n"); return 2; }
+    if (seed_refused(opts, sizeof opts)) return 1;
     snprintf(sub, sizeof sub, "%s/points", argv[1]);
     if (put_file(sub, "seed0", points, sizeof points - 1)) return 1;
     snprintf(sub, sizeof sub, "%s/options", argv[1]);

@@ -3,16 +3,7 @@
    tests/test_overrides.c. tests/test_overrides.sh checks that this unit's object
    references none of libm's functions, nor the libc ones the macros cover: no call
    bypasses a macro. */
-#include <stdarg.h>
-#include <stddef.h>
-
-double ovr_exp(double), ovr_expm1(double), ovr_log(double), ovr_sqrt(double);
-double ovr_fabs(double), ovr_pow(double, double), ovr_cos(double), ovr_sin(double);
-double ovr_floor(double);
-void *ovr_memcpy(void *, const void *, size_t);
-void *ovr_memset(void *, int, size_t);
-int ovr_memcmp(const void *, const void *, size_t);
-int ovr_vsnprintf(char *, size_t, const char *, va_list);
+#include "override_fns.h"
 
 #define COUETTE_EXP(x) ovr_exp(x)
 #define COUETTE_EXPM1(x) ovr_expm1(x)

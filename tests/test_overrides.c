@@ -12,6 +12,7 @@
 #include "../couette_dsmc.h"
 #include "cpp_cases.h"
 #include "check.h"
+#include "override_fns.h"
 
 long cpp_ref_run(int part, double *v, long cap);
 
@@ -23,13 +24,6 @@ static const char *const o_name[O_N] = {
 };
 static long o_calls[O_N];
 
-double ovr_exp(double), ovr_expm1(double), ovr_log(double), ovr_sqrt(double);
-double ovr_fabs(double), ovr_pow(double, double), ovr_cos(double), ovr_sin(double);
-double ovr_floor(double);
-void *ovr_memcpy(void *, const void *, size_t);
-void *ovr_memset(void *, int, size_t);
-int ovr_memcmp(const void *, const void *, size_t);
-int ovr_vsnprintf(char *, size_t, const char *, va_list);
 
 double ovr_exp(double x) { ++o_calls[O_EXP]; return exp(x); }
 double ovr_expm1(double x) { ++o_calls[O_EXPM1]; return expm1(x); }
