@@ -221,7 +221,7 @@ COUETTE_DEF int couette_impurity_at_gamma_opt(const couette_system *s, double ga
 
 /* ---- Brent's root finder (exposed for reuse and testing) ----
    Finds x in [lo, hi] with f(x) = 0 given f(lo), f(hi) of opposite signs (or one of
-   them zero). Stops when the bracket is below 2 (4 eps |x| + xtol). Status:
+   them zero). Stops when the bracket is at most 4 eps |x| + xtol. Status:
    COUETTE_EDOMAIN (bad bracket, NaN), COUETTE_ENOCONVERGE (max_iter reached; *out
    holds the best point). */
 typedef double (*couette_fn)(double x, void *ctx);

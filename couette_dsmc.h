@@ -2716,7 +2716,8 @@ static int couette_dsmc__bulk_values(const couette_dsmc__src *s, double frac, do
    The units are the replicas when there are R >= 2 (independent by construction), and
    for a single run blocks of consecutive finished batches (see couette_dsmc__errors_run).
    --------------------------------------------------------------------------------- */
-#define COUETTE_DSMC__LEVELS 7          /* block sizes 1, 2, ..., 64 batches */
+#define COUETTE_DSMC__LEVELS 7          /* block sizes 1, 2, ..., 64 batches; with <= 64 batches
+                                           and >= 4 blocks, 16 is the largest used */
 
 /* samples a run takes in batch b (couette_dsmc_advance's rule) */
 static double couette_dsmc__due(const couette_dsmc_config *c, int b)

@@ -3,7 +3,7 @@
 # Styles follow the paper: mu = 2 dashed lines and circles, mu = 1 solid lines and
 # triangles, mu = 1/2 dotted lines and squares (Fig. 4: alpha = 1, 0.9, 0.8 as solid,
 # dashed, dotted with circles, squares, triangles); theory lines, DSMC symbols with
-# error bars (batch means); a dotted vertical line at a_th^2; the continued branch
+# error bars (the blocked jackknife); a dotted vertical line at a_th^2; the continued branch
 # (a < a_th, gamma < 0) on a grey background and drawn thinner.
 if (!exists("dir")) dir = "examples/figures"
 if (!exists("ath2_09")) ath2_09 = 0.0827

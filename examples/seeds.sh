@@ -1,5 +1,5 @@
 #!/bin/sh
-# Are the batch-means error bars honest? Runs one sweep point (examples/sweep.sh, the
+# Are the error bars (the blocked jackknife over batches) honest? Runs one sweep point (examples/sweep.sh, the
 # same sizes) with S independent seeds and compares, for each quantity, the scatter
 # of the S results with the error bar each run reports, and averages the deviation
 # from the theory over the seeds (an error S^(1/2) times smaller than one run's).

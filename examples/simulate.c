@@ -123,7 +123,7 @@ static void usage(FILE *f)
         "                       a manifest, every replica from FILE.<i>, missing ones from\n"
         "                       the start)\n"
         "  --quiet              no progress line\n"
-        "  --help\n"
+        "  --help, -h\n"
         );
     fprintf(f,
         "sweeps:\n"
@@ -442,6 +442,8 @@ static int parse_options(int argc, char **argv, int from, options *o, char *msg,
         if (!is_one_of(f, with_value)) return failf(msg, len, "unknown option '%s' (see --help)", shown(f, b, sizeof b));
         if (from == FROM_POINTS && is_one_of(f, cli_only))
             return failf(msg, len, "%s is not allowed in a points file (the sweep names the files and sets the threads)", f);
+        if (from == FROM_POINTS && !strcmp(f, "--macro"))   /* it shapes profile files, which points do not write */
+            return failf(msg, len, "--macro is not allowed in a points file (a point writes no profiles)");
         if (from == FROM_CLI && !strcmp(f, "--name")) return failf(msg, len, "--name is for the lines of a points file");
         if (!v) return failf(msg, len, "%s needs a value (see --help)", f);
         ++i;

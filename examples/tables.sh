@@ -3,7 +3,7 @@
 #   sh examples/tables.sh sweep     [dir]   every sweep point: DSMC value(error) and theory
 #   sh examples/tables.sh fig11     [dir]   the Fig. 11 system: Boltzmann DSMC, kinetic DSMC, theory
 #   sh examples/tables.sh check     [dir]   issue 12's bounds over the sweep at L >= 5 (misses listed)
-# value(error) is the batch-means standard error on the last digits shown.
+# value(error) is the reported standard error (blocked jackknife) on the last digits shown.
 set -eu
 what=${1:-sweep}
 dir=${2:-examples/figures}

@@ -16,7 +16,8 @@
        an accepted one advances, measures, keeps every particle finite and inside
        the walls, and its continuation validates again. Nothing may crash.
 
-   Usage: fuzz_checkpoint                the test (ends with "N passed, N failed")
+   Usage: fuzz_checkpoint [N]            the test with N random cases (20000; ends
+                                         with "N passed, N failed")
           fuzz_checkpoint isolate [N]    only the random cases, each in a child
                                          process, counting the ones that crash
                                          (for headers that do crash)

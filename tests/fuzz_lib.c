@@ -309,7 +309,7 @@ int main(int argc, char **argv)
     static const char points[] =
         "# a sweep\n--name a --alpha22 0.9 --mu 2 --omega 1 --L 3.25 --U 10 --N2 1000 --N1 1000 "
         "--t-transient 1 --t-average 2 --batches 4\n\n--name b --model boltzmann --layers 20 --dt 0.01 "
-        "--t-average 1 --batches 2 --replicas 2 --bulk 0.5 --macro 2 --seed 7\n";
+        "--t-average 1 --batches 2 --replicas 2 --bulk 0.5 --seed 7\n";
     static const char opts[] =
         "--alpha22\0" "0.8\0" "--d\0" "2\0" "--N2\0" "500\0" "--N1\0" "0\0" "--layers\0" "20\0"
         "--t-average\0" "1e1\0" "--batches\0" "3\0" "--checkpoint\0" "x.ckpt\0" "--snapshot\0" "2:s.tsv\0"

@@ -1,13 +1,13 @@
 #!/bin/sh
 # tests/fuzz_lib.c under libFuzzer, AddressSanitizer and UndefinedBehaviorSanitizer,
 # seeded with valid inputs (images of six small systems at three steps each, their
-# manifests, a points file and a command line). Needs clang with libFuzzer (FUZZCC).
+# manifests, their finished sample blocks, a points file and a command line). Needs clang with libFuzzer (FUZZCC).
 #   sh tests/fuzz_lib.sh                 make test: each of the five targets for a fixed
 #                                        number of inputs from its seeds (-seed=1; the
 #                                        inputs still differ a little between runs), in a
 #                                        temporary folder; closes with "N passed, N failed"
 #   sh tests/fuzz_lib.sh TARGET [SECONDS]   by hand (make fuzz): one target, checkpoint,
-#                                        points, options or manifest, for SECONDS (600)
+#                                        points, options, manifest or blocks, for SECONDS (600)
 #                                        on one core; the corpus stays in build/fuzz/TARGET
 #                                        for the next run, an input that crashed or
 #                                        failed a check in build/fuzz/ (crash-*)

@@ -88,7 +88,8 @@ static void targeted(void)
     expect_line("   # a comment", 1);
     expect_line("", 1);
     expect_line("--alpha22 0.8 --mu 0.5 --L 20 --U 3 --replicas 4 --name a0.8_mu0.5_L20_U3 # trailing", 1);
-    expect_line("--model boltzmann --start-sheared --quiet --checkpoint-every 5 --bulk 0.4 --macro 3\r", 1);
+    expect_line("--model boltzmann --start-sheared --quiet --checkpoint-every 5 --bulk 0.4\r", 1);
+    expect_line("--macro 3", 0);          /* it would shape profiles, which a point does not write */
     expect_line("--name ok-name.1_x", 1);
     expect_line("--name _x", 1);
     expect_line("--bogus 1", 0);
@@ -221,7 +222,7 @@ static const char *base_lines[] = {
     "--N2 20000 --N1 20000 --t-transient 2 --t-average 4 --batches 4",
     "--alpha22 0.8 --mu 0.5 --omega 1 --L 20 --U 3 --N2 100000 --N1 100000 --layers 500 --t-transient 230 --t-average 150 --batches 10 --seed 1 --name a0.8_mu0.5_L20_U3",
     "--model boltzmann --L 7.14 --replicas 8 --t-average 25 --quiet",
-    "--d 2 --start-sheared --bulk 0.3 --macro 2 --checkpoint-every 30 --sample-every 5" };
+    "--d 2 --start-sheared --bulk 0.3 --checkpoint-every 30 --sample-every 5" };
 
 static void random_line(char *out, size_t cap)
 {

@@ -1,7 +1,7 @@
 /* The fuzzers' test of what couette-sim's points parser accepts (tests/fuzz_points.c,
    tests/fuzz_lib.c): every accepted point a configuration couette_dsmc_config_check
    accepts, with error bars (batches >= 2, t_average > 0), a replica count in range,
-   no file names, thread counts or help of its own, and bulk/every/macro in range; and
+   no file names, thread counts, --macro or help of its own, and bulk/every/macro in range; and
    every refusal message printable. fuzz_lib.c's other targets apply printable() to
    their refusals too, and its options target run_sane (the part of point_sane that
    holds for a command line as well) to accepted command lines. Needs
@@ -33,8 +33,11 @@ static int run_sane(const options *o, char *why, size_t n)
 static int point_sane(const options *o, char *why, size_t n)
 {
     if (!run_sane(o, why, n)) return 0;
+    options d;
     if (o->profiles || o->ckpt || o->resume || o->sweep || o->out || o->nsnap || o->threads || o->help)
         return snprintf(why, n, "a file name, threads or help from a points line"), 0;
+    options_default(&d);
+    if (o->macro != d.macro) return snprintf(why, n, "--macro from a points line"), 0;
     return 1;
 }
 #endif

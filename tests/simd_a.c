@@ -1,4 +1,5 @@
-/* The particle loop takes two particles at a time in SSE2 (x86-64) and promises
+/* The particle loop takes two particles at a time in SSE2 (x86-64), four or eight in
+   the AVX2 and AVX-512F builds (make test builds this for each), and promises
    bitwise the results of the scalar loop (COUETTE_DSMC_NO_SIMD): this runs both on
    the cases that exercise its edges (odd counts, counts below, at and above its
    block of 256, d = 2, walls and periodic boundaries, both models) and compares

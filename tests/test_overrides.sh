@@ -5,7 +5,7 @@
 # bypasses its macro. (memcpy and memset are allowed there: C compilers emit them for
 # struct copies and initialisations, clang at -O2 does here.) Then the program built
 # from it (tests/test_overrides.c) checks each macro is called and the results are
-# bitwise the plain copy's. Built by make test for $(CC) and, where present, clang.
+# bitwise the plain copy's. make test builds both for $(CC) and for $(CLANG).
 cd "$(dirname "$0")/.." || exit 1
 B=${B:-build}
 pass=0; fail=0
