@@ -2,7 +2,7 @@
 # Command-line tests of build/couette-sim: usage errors, output format, profiles,
 # and that an interrupted (SIGINT) or killed (SIGKILL) run resumed from its
 # checkpoint prints exactly what the uninterrupted run prints; unusable, hostile
-# and unwritable checkpoints.
+# and unwritable checkpoints; flags ignored on --resume; a sweep point that fails.
 # Run from the repository root after make test's build (the hostile checkpoint is
 # made by build/fuzz_checkpoint). Closes with "N passed, N failed".
 SIM=${SIM:-build/couette-sim}
@@ -109,6 +109,37 @@ if "$FUZZ" hostile "$T/h.ckpt" "$T/hostile.ckpt" 2>"$T/err"; then
 else
     bad "no hostile checkpoint from '$FUZZ hostile' (is it built?): $(cat "$T/err")"
 fi
+
+# system flags next to --resume are ignored, with a message; the output is the resumed run's
+$SIM --resume "$T/h.ckpt" --alpha22 0.5 --L 4 --quiet >"$T/out" 2>"$T/err"; rc=$?
+check "[ $rc -eq 0 ] && cmp -s '$T/h.tsv' '$T/out' && grep -q 'system flags are ignored' '$T/err'" \
+      "--resume with system flags: exit $rc, $(cat "$T/err")"
+# a snapshot time before the resumed state: said, not written
+$SIM --resume "$T/h.ckpt" --snapshot "0.1:$T/early.tsv" --quiet >"$T/out" 2>"$T/err"; rc=$?
+check "[ $rc -eq 0 ] && [ ! -e '$T/early.tsv' ] && grep -q 'before the resumed state; not written' '$T/err'" \
+      "--snapshot before the resumed state: exit $rc, $(cat "$T/err")"
+
+# interrupted without --checkpoint: exit 130, said that the state is lost, no summary
+$SIM $IRUN >"$T/out" 2>"$T/l.err" &
+pid=$!
+wait_until "reached '$T/l.err' 20 || ! kill -0 $pid 2>/dev/null"
+kill -INT $pid 2>/dev/null
+wait $pid; rc=$?
+check "[ $rc -eq 130 ] && [ ! -s '$T/out' ] && grep -q 'no --checkpoint given, state lost' '$T/l.err'" \
+      "SIGINT without --checkpoint: exit $rc, $(tail -c 200 "$T/l.err")"
+
+# a sweep point whose checkpoint holds another system fails with its reason in its
+# log; the other point runs; the sweep exits 1; rerun once that file is gone, it finishes
+printf -- '%s --name one\n%s --L 4 --name two\n' "$SMALL" "$SMALL" >"$T/fpoints"
+mkdir -p "$T/fsw" && cp "$T/h.ckpt" "$T/fsw/two.ckpt"
+$SIM --sweep "$T/fpoints" --out "$T/fsw" --threads 1 >"$T/f.out" 2>"$T/f.err"; rc=$?
+check "[ $rc -eq 1 ] && grep -q '^point one done' '$T/f.out' && grep -q '^point two FAILED (line 2, rank 0, exit 1): see' '$T/f.out' \
+       && grep -q 'holds another system than this point' '$T/fsw/two.log' && [ ! -e '$T/fsw/two.tsv' ]" \
+      "a sweep point with a foreign checkpoint: exit $rc, $(cat "$T/f.out" "$T/f.err" | tail -4)"
+rm -f "$T/fsw/two.ckpt"
+$SIM --sweep "$T/fpoints" --out "$T/fsw" --threads 1 >"$T/f.out" 2>"$T/f.err"; rc=$?
+check "[ $rc -eq 0 ] && grep -q '^point one skipped' '$T/f.out' && grep -q '^point two done' '$T/f.out'" \
+      "the sweep rerun: exit $rc, $(cat "$T/f.out" | tail -3)"
 
 # --checkpoint where it cannot be written (missing directory, a file as directory):
 # exit 2 before the first step, not at the end of the run
