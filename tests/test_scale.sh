@@ -80,6 +80,12 @@ if [ -n "$MPIRUN" ]; then
     check "[ $rc -eq 0 ] && cmp -s '$T/r1.tsv' '$T/m3.tsv'" "mpirun -n 3 --threads 1 differs ($rc): $(tail -3 "$T/err")"
     $MPIRUN -n 2 $SIMMPI $RUN >"$T/m1.tsv" 2>"$T/err"; rc=$?
     check "[ $rc -eq 0 ] && cmp -s '$T/plain.tsv' '$T/m1.tsv'" "mpirun -n 2 of a single run differs ($rc)"
+    # a usage error under two ranks: a nonzero exit, the message once (rank 0), no output
+    $MPIRUN -n 2 $SIMMPI $RUN --bogus 1 >"$T/out" 2>"$T/err"; rc=$?
+    check "[ $rc -ne 0 ] && [ ! -s '$T/out' ] && [ \$(grep -c 'unknown option' '$T/err') -eq 1 ]" \
+          "mpirun -n 2 with a bad flag: exit $rc, $(head -c 300 "$T/err")"
+    $MPIRUN -n 2 $SIMMPI --help >"$T/out" 2>"$T/err"; rc=$?
+    check "[ $rc -eq 0 ] && [ \$(grep -c '^usage: couette-sim' '$T/out') -eq 1 ]" "mpirun -n 2 --help: exit $rc, printed $(grep -c '^usage' "$T/out") times"
 fi
 
 # ---- a set killed without warning, resumed: the uninterrupted output ----
