@@ -49,13 +49,20 @@ $CO --thresholds 0.5:1:3 >"$T/o" 2>"$T/e"; rc=$?
 check "[ $rc -eq 0 ] && awk -F'\t' 'NR == 1 { if (NF != 6) bad = 1; next } { if (NF != 6) bad = 1; last2 = \$2; last3 = \$3 }
        END { exit !(!bad && NR == 4 && last2 == 0 && last3 == 0) }' '$T/o'" "--thresholds"
 
+$CO --thresholds 0:1:3 >"$T/o" 2>"$T/e"; rc=$?
+check "[ $rc -eq 1 ] && grep -q 'alpha22 = 0 skipped' '$T/e' && [ \$(wc -l <'$T/o') -eq 3 ]" "--thresholds with alpha22 = 0: exit $rc, $(head -c 100 "$T/e")"
+# the size ratio reaches the solver: chi at omega = 2 is not chi at omega = 1
+c1=$($CO --mu 2 --a 1 | awk -F'\t' 'NR == 2 { print $5 }')
+c2=$($CO --mu 2 --omega 2 --a 1 | awk -F'\t' 'NR == 2 { print $5 }')
+check "[ -n '$c1' ] && [ -n '$c2' ] && [ '$c1' != '$c2' ]" "--omega: chi $c1 at omega 1, $c2 at omega 2"
+
 $CO --help >"$T/o" 2>&1; rc=$?
 check "[ $rc -eq 0 ] && grep -q -- '--a-range' '$T/o' && grep -q 'a_min:10:50' '$T/o'" "--help"
 $CO --version >"$T/o" 2>&1; rc=$?
 check "[ $rc -eq 0 ] && grep -q '^couette [0-9]' '$T/o'" "--version"
 
 # usage errors
-for args in "--bogus" "--d 4" "--d" "--alpha22 abc" "--alpha22 1.5" "--mu -1" "--a 1,x" "--a ''" \
+for args in "--bogus" "--bogus 1" "--d 4" "--d" "--alpha22 abc" "--alpha22 1.5" "--mu -1" "--a 1,x" "--a ''" \
             "--a-range 1:2:0" "--a-range 1:2" "--a2-range 1:2:2.5" "--thresholds 0:1"; do
     eval "$CO $args" >"$T/o" 2>"$T/e"; rc=$?
     check "[ $rc -eq 2 ] && [ -s '$T/e' ] && [ ! -s '$T/o' ]" "'$args': exit $rc, stderr '$(head -c 80 "$T/e")', stdout $(wc -c <"$T/o") bytes"
