@@ -1,12 +1,15 @@
 #!/bin/sh
-# Line coverage of couette.h and couette_dsmc.h by make test's C programs, with gcov
-# (which comes with gcc): builds them with --coverage in a temporary folder, runs them
-# (the DSMC physics and the solver in their quick sizes, the command-line tests on a
-# coverage build of couette-sim), and prints for each header the lines run and the
-# source of every line no program ran. A tool for finding untested paths (make
+# Line coverage of couette.h and couette_dsmc.h by make test's C programs, and of the
+# two programs (examples/simulate.c, coefficients.c) by the command-line tests, with
+# gcov (which comes with gcc): builds them with --coverage in a temporary folder, runs
+# them (the DSMC physics and the solver in their quick sizes; test_cli.sh,
+# test_coefficients.sh and test_scale.sh, without its ThreadSanitizer part, on coverage
+# builds of couette-sim, its MPI build where mpicc is found, and coefficients), and
+# prints for each file the lines run and the source of every line no program ran. A tool for finding untested paths (make
 # coverage), not a test: it asserts nothing. Needs gcc and gcov (GCOV=gcov-12, ...).
 #   sh tests/coverage.sh
-# On 2026-12-20: couette.h 651 of 653 lines, couette_dsmc.h 1487 of 1490. Never run:
+# On 2026-12-20: couette.h 651 of 653 lines, couette_dsmc.h 1487 of 1490 (later:
+# 654 of 654, 1486 of 1489; simulate.c 1099 of 1154, coefficients.c 109 of 109). Never run:
 # the impurity solver's re-evaluation at its root (run by the full test_solver, not its
 # quick size), the Boltzmann mode's "too many particles" refusal (unreachable within the
 # other limits: N <= 2e9 and M <= 1e7 keep the lists' indices below 2^31), the scalar
@@ -33,6 +36,11 @@ cov fuzz_checkpoint "$root/tests/fuzz_checkpoint.c"
 cov fuzz_points -pthread "$root/tests/fuzz_points.c"
 cov simd $NATIVE "$root/tests/simd_a.c" "$root/tests/simd_b.c"
 cov couette-sim $NATIVE -pthread "$root/examples/simulate.c"
+cov coefficients "$root/examples/coefficients.c"
+MPICC=${MPICC:-mpicc}
+if command -v "$MPICC" >/dev/null 2>&1; then
+    $MPICC -O1 --coverage -std=c99 -I"$root" $NATIVE -pthread -DCOUETTE_SIM_MPI -o couette-sim-mpi "$root/examples/simulate.c" -lm
+fi
 run() { "$@" >"$T/run.log" 2>&1 || { echo "coverage: $* failed:" >&2; tail -5 "$T/run.log" >&2; exit 1; }; }
 run ./test_couette
 run ./test_solver quick
@@ -44,11 +52,17 @@ run ./fuzz_points
 run ./simd
 (cd "$root" && SIM="$T/couette-sim" FUZZ="$T/fuzz_checkpoint" sh tests/test_cli.sh) >"$T/cli.log" 2>&1 ||
     { echo "coverage: tests/test_cli.sh failed:" >&2; tail -5 "$T/cli.log" >&2; exit 1; }
+(cd "$root" && CO="$T/coefficients" sh tests/test_coefficients.sh) >"$T/coef.log" 2>&1 ||
+    { echo "coverage: tests/test_coefficients.sh failed:" >&2; tail -5 "$T/coef.log" >&2; exit 1; }
+# replicas, threads, MPI ranks and sweeps (without the MPI build, its tests fail: their
+# lines are then simply not counted)
+(cd "$root" && SIM="$T/couette-sim" SIMMPI="$T/couette-sim-mpi" SIMTSAN=/nonexistent sh tests/test_scale.sh) >"$T/scale.log" 2>&1 ||
+    { echo "coverage: tests/test_scale.sh failed (counted anyway):" >&2; tail -3 "$T/scale.log" >&2; }
 for g in *.gcno; do
     mkdir -p "g.${g%.gcno}"
     (cd "g.${g%.gcno}" && "$GCOV" -p -o .. "../$g" >/dev/null 2>&1) || true
 done
-for h in couette.h couette_dsmc.h; do
+for h in couette.h couette_dsmc.h simulate.c coefficients.c; do
     # the gcov files of header h from every program: count:line:source, counts merged by max
     find . -name "*#$h.gcov" | sort | xargs awk -v h="$h" '
         { n = index($0, ":"); if (!n) next
