@@ -107,10 +107,11 @@ $(B)/cpp_syntax.ok: tests/cpp_headers.cpp tests/test_cpp.cpp tests/cpp_cases.h t
 
 # the overridable libm and libc macros: an object with every one routed to the host's
 # functions must call none directly (tests/test_overrides.sh reads its symbols), and
-# give the plain copy's bits; built by $(CC) and by $(CLANG) for this CPU
+# give the plain copy's bits; built by $(CC) with -fno-builtin (so that no direct
+# fabs or floor hides as an inlined instruction) and by $(CLANG) for this CPU
 OVRTEST := tests/test_overrides.c tests/override_fns.h tests/cpp_cases.h tests/check.h $(B)/cpp_ref.o $(HDR) $(DHDR)
 $(B)/override_impl.o: tests/override_impl.c tests/override_fns.h $(HDR) $(DHDR) | $(B)
-	$(CC) $(CFLAGS) -std=c99 $(WARN) -c -o $@ $<
+	$(CC) $(CFLAGS) -fno-builtin -std=c99 $(WARN) -c -o $@ $<
 $(B)/override_impl_clang.o: tests/override_impl.c tests/override_fns.h $(HDR) $(DHDR) | $(B)
 	$(CLANG) $(CFLAGS) $(NATIVE) -std=c99 $(WARN) -c -o $@ $<
 $(B)/test_overrides: $(OVRTEST) $(B)/override_impl.o

@@ -16,14 +16,16 @@
 
 long cpp_ref_run(int part, double *v, long cap);
 
-enum { O_EXP, O_EXPM1, O_LOG, O_SQRT, O_FABS, O_POW, O_COS, O_SIN, O_FLOOR,
-       O_MEMCPY, O_MEMSET, O_MEMCMP, O_VSNPRINTF, O_N };
+enum { O_EXP, O_EXPM1, O_LOG, O_SQRT, O_FABS, O_POW,
+       D_EXP, D_EXPM1, D_LOG, D_SQRT, D_COS, D_SIN, D_FABS, D_FLOOR, D_MEMCPY, D_MEMSET, D_MEMCMP, D_VSNPRINTF,
+       O_N };
 static const char *const o_name[O_N] = {
-    "exp", "expm1", "log", "sqrt", "fabs", "pow", "cos", "sin", "floor",
-    "memcpy", "memset", "memcmp", "vsnprintf"
+    "COUETTE_EXP", "COUETTE_EXPM1", "COUETTE_LOG", "COUETTE_SQRT", "COUETTE_FABS", "COUETTE_POW",
+    "COUETTE_DSMC_EXP", "COUETTE_DSMC_EXPM1", "COUETTE_DSMC_LOG", "COUETTE_DSMC_SQRT", "COUETTE_DSMC_COS",
+    "COUETTE_DSMC_SIN", "COUETTE_DSMC_FABS", "COUETTE_DSMC_FLOOR", "COUETTE_DSMC_MEMCPY", "COUETTE_DSMC_MEMSET",
+    "COUETTE_DSMC_MEMCMP", "COUETTE_DSMC_VSNPRINTF"
 };
 static long o_calls[O_N];
-
 
 double ovr_exp(double x) { ++o_calls[O_EXP]; return exp(x); }
 double ovr_expm1(double x) { ++o_calls[O_EXPM1]; return expm1(x); }
@@ -31,13 +33,18 @@ double ovr_log(double x) { ++o_calls[O_LOG]; return log(x); }
 double ovr_sqrt(double x) { ++o_calls[O_SQRT]; return sqrt(x); }
 double ovr_fabs(double x) { ++o_calls[O_FABS]; return fabs(x); }
 double ovr_pow(double x, double y) { ++o_calls[O_POW]; return pow(x, y); }
-double ovr_cos(double x) { ++o_calls[O_COS]; return cos(x); }
-double ovr_sin(double x) { ++o_calls[O_SIN]; return sin(x); }
-double ovr_floor(double x) { ++o_calls[O_FLOOR]; return floor(x); }
-void *ovr_memcpy(void *d, const void *s, size_t n) { ++o_calls[O_MEMCPY]; return memcpy(d, s, n); }
-void *ovr_memset(void *d, int v, size_t n) { ++o_calls[O_MEMSET]; return memset(d, v, n); }
-int ovr_memcmp(const void *a, const void *b, size_t n) { ++o_calls[O_MEMCMP]; return memcmp(a, b, n); }
-int ovr_vsnprintf(char *b, size_t n, const char *f, va_list ap) { ++o_calls[O_VSNPRINTF]; return vsnprintf(b, n, f, ap); }
+double ovr_d_exp(double x) { ++o_calls[D_EXP]; return exp(x); }
+double ovr_d_expm1(double x) { ++o_calls[D_EXPM1]; return expm1(x); }
+double ovr_d_log(double x) { ++o_calls[D_LOG]; return log(x); }
+double ovr_d_sqrt(double x) { ++o_calls[D_SQRT]; return sqrt(x); }
+double ovr_d_cos(double x) { ++o_calls[D_COS]; return cos(x); }
+double ovr_d_sin(double x) { ++o_calls[D_SIN]; return sin(x); }
+double ovr_d_fabs(double x) { ++o_calls[D_FABS]; return fabs(x); }
+double ovr_d_floor(double x) { ++o_calls[D_FLOOR]; return floor(x); }
+void *ovr_d_memcpy(void *d, const void *s, size_t n) { ++o_calls[D_MEMCPY]; return memcpy(d, s, n); }
+void *ovr_d_memset(void *d, int v, size_t n) { ++o_calls[D_MEMSET]; return memset(d, v, n); }
+int ovr_d_memcmp(const void *a, const void *b, size_t n) { ++o_calls[D_MEMCMP]; return memcmp(a, b, n); }
+int ovr_d_vsnprintf(char *b, size_t n, const char *f, va_list ap) { ++o_calls[D_VSNPRINTF]; return vsnprintf(b, n, f, ap); }
 
 /* a kinetic run with periodic walls (the floor of the wrap), saved, checked in full,
    then refused with a reason once a particle is moved outside the channel */
@@ -90,6 +97,9 @@ int main(void)
         nb = cpp_ref_run(part, b, cap);
         CHECK(na > 0 && na == nb && na <= cap, "%ld values with the overrides, %ld without", na, nb);
         if (na != nb || na > cap) continue;
+        /* not an empty comparison: a DSMC part starts with its init status and holds its
+           particles, the others a few dozen values */
+        CHECK(part >= CASES_KINETIC3 ? a[0] == (double)COUETTE_DSMC_OK && na > 10000 : na > 20, "%ld values, the first %g", na, a[0]);
         for (i = 0; i < na; ++i)
             if (memcmp(&a[i], &b[i], sizeof a[i]) != 0 && bad++ < 5)
                 printf("   %s [%ld]: %a with the overrides, %a without\n", what[i], i, a[i], b[i]);
@@ -98,7 +108,13 @@ int main(void)
     g_group = "checkpoints";
     checkpoint_round_trip();
     g_group = "every macro called";
-    for (k = 0; k < O_N; ++k) CHECK(o_calls[k] > 0, "%s: %ld calls", o_name[k], o_calls[k]);
+    for (k = 0; k < O_N; ++k) {
+        if (k == D_EXPM1) {   /* only the noise payback's diagnostic builds use it */
+            CHECK(o_calls[k] == 0, "%s: %ld calls without COUETTE_DSMC_PAYBACK", o_name[k], o_calls[k]);
+            continue;
+        }
+        CHECK(o_calls[k] > 0, "%s: %ld calls", o_name[k], o_calls[k]);
+    }
     free(a); free(b); free((void *)what);
     printf("%d passed, %d failed\n", g_pass, g_fail);
     return g_fail != 0;

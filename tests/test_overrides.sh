@@ -17,7 +17,15 @@ erf erfc lgamma tgamma ceil floor nearbyint rint lrint llrint round lround llrou
 fmod remainder remquo copysign nan nextafter nexttoward fdim fmax fmin fma sincos exp10"
 for o in "$B"/override_impl*.o; do
     [ -f "$o" ] || { echo "FAIL: $o missing (make builds it)"; fail=$((fail + 1)); continue; }
-    und=$(nm -u "$o" | awk '{ print $NF }')
+    if ! und=$(nm -u "$o" | awk '{ print $NF }'); then
+        echo "FAIL: nm -u $o failed"; fail=$((fail + 1)); continue
+    fi
+    # the control: the routed calls must be there, or the listing says nothing
+    list=" $(echo $und) "
+    case "$list" in *" ovr_exp "*) case "$list" in *" ovr_d_exp "*) ;; *) list= ;; esac ;; *) list= ;; esac
+    if [ -z "$list" ]; then
+        echo "FAIL: $o does not reference ovr_exp and ovr_d_exp: $(echo $und)"; fail=$((fail + 1)); continue
+    fi
     bad=
     for s in $und; do
         b=${s#__}; b=${b%_finite}
