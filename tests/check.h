@@ -19,4 +19,16 @@ static const char *g_group = "";
         }                                                                  \
     } while (0)
 
+/* a check of the test itself (that it can tell a wrong result from a right one, from
+   its own data): a failure when false, never counted as a pass */
+#define GUARD(cond, ...)                                                   \
+    do {                                                                   \
+        if (!(cond)) {                                                     \
+            ++g_fail;                                                      \
+            printf("FAIL [%s] %s:%d: the test's own guard: ", g_group, __FILE__, __LINE__); \
+            printf(__VA_ARGS__);                                           \
+            printf("\n");                                                  \
+        }                                                                  \
+    } while (0)
+
 #endif

@@ -25,14 +25,19 @@ static couette_xoshiro256 rng;
 static uint64_t rnd(void) { uint64_t x; couette_xoshiro256_fill(&rng, &x, 1); return x; }
 static size_t pick(size_t n) { return (size_t)(rnd() % n); }
 
-static int line_ok(const char *text, char *msg, size_t n)
+/* one line's parse into *o: 0 a point, 1 blank or a comment, 2 refused (msg) */
+static int line_parse(const char *text, options *o, char *msg, size_t n)
 {
     char buf[LINE_MAX_LEN + 1];
-    options o;
     size_t len = strlen(text);
     if (len > LINE_MAX_LEN) return -1;
     memcpy(buf, text, len + 1);
-    return parse_point_line(buf, &o, msg, n);
+    return parse_point_line(buf, o, msg, n);
+}
+static int line_ok(const char *text, char *msg, size_t n)
+{
+    options o;
+    return line_parse(text, &o, msg, n);
 }
 
 /* a file's parse: 0 accepted (and checked), 2 refused with "f.txt:LINE:" */
@@ -59,11 +64,13 @@ static int file_parse(const char *text, size_t n, char *msg, size_t len, int *ba
     return st;
 }
 
-static void expect_line(const char *text, int accept)
+enum { REFUSED = 0, POINT = 1, BLANK = 2 };
+static void expect_line(const char *text, int want)
 {
     char msg[512];
     int st = line_ok(text, msg, sizeof msg);
-    if (accept) CHECK(st == 0 || st == 1, "'%s' refused: %s", text, st == 2 ? msg : "?");
+    if (want == POINT) CHECK(st == 0, "'%.60s': status %d (a point expected): %s", text, st, st == 2 ? msg : "");
+    else if (want == BLANK) CHECK(st == 1, "'%.60s': status %d (blank expected)", text, st);
     else CHECK(st == 2 && printable(msg) && msg[0], "'%.60s' accepted (or no message)", text);
 }
 
@@ -84,14 +91,29 @@ static void targeted(void)
     size_t i;
     int k;
     /* lines */
-    expect_line("--N2 20000 --N1 20000 --t-transient 2 --t-average 4 --batches 4", 1);
-    expect_line("   # a comment", 1);
-    expect_line("", 1);
-    expect_line("--alpha22 0.8 --mu 0.5 --L 20 --U 3 --replicas 4 --name a0.8_mu0.5_L20_U3 # trailing", 1);
-    expect_line("--model boltzmann --start-sheared --quiet --checkpoint-every 5 --bulk 0.4\r", 1);
+    expect_line("--N2 20000 --N1 20000 --t-transient 2 --t-average 4 --batches 4", POINT);
+    expect_line("   # a comment", BLANK);
+    expect_line("", BLANK);
+    expect_line(" \t\r", BLANK);
+    expect_line("--alpha22 0.8 --mu 0.5 --L 20 --U 3 --replicas 4 --name a0.8_mu0.5_L20_U3 # trailing", POINT);
+    expect_line("--model boltzmann --start-sheared --quiet --checkpoint-every 5 --bulk 0.4\r", POINT);
     expect_line("--macro 3", 0);          /* it would shape profiles, which a point does not write */
-    expect_line("--name ok-name.1_x", 1);
-    expect_line("--name _x", 1);
+    expect_line("--name ok-name.1_x", POINT);
+    expect_line("--name _x", POINT);
+    {   /* and what they say reaches the options */
+        options o;
+        char msg[512];
+        CHECK(line_parse("--N2 20000 --N1 300 --t-transient 2 --t-average 4 --batches 4", &o, msg, sizeof msg) == 0 &&
+              o.c.N2 == 20000 && o.c.N1 == 300 && o.c.t_transient == 2 && o.c.t_average == 4 && o.c.batches == 4 &&
+              o.replicas == 1 && !o.quiet, "values of a point line");
+        CHECK(line_parse("--alpha22 0.8 --mu 0.5 --L 20 --U 3 --replicas 4 --name a0.8_mu0.5_L20_U3 # trailing --N2 5",
+                         &o, msg, sizeof msg) == 0 && o.c.alpha22 == 0.8 && o.c.alpha12 == 0.8 && o.c.mu == 0.5 &&
+              o.c.L == 20 && o.c.U == 3 && o.replicas == 4 && !strcmp(o.name, "a0.8_mu0.5_L20_U3") && o.c.N2 != 5,
+              "values of a point line with a name and a trailing comment");
+        CHECK(line_parse("--model boltzmann --start-sheared --quiet --checkpoint-every 5 --bulk 0.4\r", &o, msg, sizeof msg) == 0 &&
+              o.c.model == COUETTE_DSMC_BOLTZMANN && o.c.start_sheared && o.quiet && o.every == 5 && o.bulk == 0.4,
+              "values of a Boltzmann point line");
+    }
     expect_line("--bogus 1", 0);
     expect_line("--N2", 0);
     expect_line("N2 5", 0);
@@ -137,7 +159,7 @@ static void targeted(void)
             snprintf(l2, sizeof l2, "--name %s", line);
             expect_line(l2, 0);
             l2[strlen(l2) - 1] = 0;      /* 64: accepted */
-            expect_line(l2, 1);
+            expect_line(l2, POINT);
         }
     }
     /* 256 words are fine, 257 are not */
@@ -147,7 +169,7 @@ static void targeted(void)
         int w;
         for (w = 0; w < k / 2; ++w) p += sprintf(p, "--N2 9 ");
         if (k % 2) p += sprintf(p, "--quiet");
-        expect_line(many, k == 256);
+        expect_line(many, k == 256 ? POINT : REFUSED);
     }
     free(many);
 

@@ -162,8 +162,28 @@ static void test_integrals(void)
         CHECK(couette_F(0, 3, 1, 0.1) != couette_F(0, 3, 1, 0.1), "bad m gives NaN");
         CHECK(couette_Ghat(4, 1, 0.1) != couette_Ghat(4, 1, 0.1), "bad d gives NaN");
     }
-    /* nodes beyond the precomputed table (y = 1e20 reaches xi ~ 30) and levels beyond
-       4 (a tolerance at the roundoff floor) are computed on the fly: same results */
+    /* the rule's nodes come from a table (couette__xi_nodes, mpmath) on the grid of
+       levels <= 4 and are computed beyond it (finer levels, xi past the table's end):
+       the two agree where both are defined, to rounding, over the whole table */
+    {
+        int k, worst_k = 0;
+        double worst = 0;
+        for (k = 0; k < COUETTE__XI_TABLE_N; ++k) {
+            double xi = COUETTE__XI_LO + k * (COUETTE__H0 / 16.0), g = exp(-xi);
+            double w = exp(xi - g), jac = w * (1.0 + g);
+            double e = fmax(fabs(w / couette__xi_nodes[k][0] - 1), fabs(jac / couette__xi_nodes[k][1] - 1));
+            /* in units of the map's condition: xi's rounding enters w as (1 + g) |xi| eps
+               (~140 eps at the table's start, where the nodes weigh < 1e-18) */
+            e /= DBL_EPSILON * (4.0 + (1.0 + g) * fabs(xi));   /* + exp and the products: 4 eps */
+            if (e > worst) { worst = e; worst_k = k; }
+        }
+        CHECK(worst < 2, "node table against the on-the-fly map: worst %.2g of its rounding bound at node %d", worst, worst_k);
+        printf("   node table against the on-the-fly map: worst %.2f of the rounding bound (node %d)\n", worst, worst_k);
+    }
+    /* nodes beyond the precomputed table (y = 1e20 reaches xi ~ 30) are computed on the
+       fly; a tolerance at the roundoff floor with more levels allowed gives the same
+       results (the stopping rule, which allows for rounding, ends at the same level:
+       levels beyond 4 are not reached, see the table check above for their map) */
     {
         couette_integrals a, b;
         couette_options strict = {4 * DBL_EPSILON, 0, 0, 8};
@@ -173,9 +193,9 @@ static void test_integrals(void)
               "y = 1e20: F00 = %.17g (-> -1/(1+z)), Pyy-like Q0 = %g", a.F[0][0], a.Q[0]);
         for (i = 0; i < NELEM(ref_integrals); i += 7) {
             const struct ref_integrals *r = &ref_integrals[i];
-            couette_integrals_eval(r->y, r->z, &strict, &b);
-            CHECK(near(b.Fhat[0][1], r->Fhat[0][1], 1e-14, 1e-15) && near(b.Hhat, r->Hhat, 1e-14, 1e-15),
-                  "strict tolerance (levels > 4) at y=%g z=%g: %d nodes", r->y, r->z, b.neval);
+            int sts = couette_integrals_eval(r->y, r->z, &strict, &b);
+            CHECK(sts == COUETTE_OK && near(b.Fhat[0][1], r->Fhat[0][1], 1e-14, 1e-15) && near(b.Hhat, r->Hhat, 1e-14, 1e-15),
+                  "strict tolerance at y=%g z=%g: %d nodes", r->y, r->z, b.neval);
         }
     }
     /* a budget too small to converge is reported, with the best estimate */
@@ -484,10 +504,10 @@ static void test_lambda1_correction(void)
         double eta1 = r->eta1, at = r->a_t, rr = r->T12_T1, zt = r->zeta_t, chi = r->chi, gt = r->gamma_t;
         if (fabs(chi - 1) < 0.05 || gt <= 0) continue;
         printed = rr * chi * chi / gt * (eta1 * at * at - 0.5 * d * (1 - rr + zt)) / (d + 2);
-        CHECK(fabs(printed - r->lambda1) > 1e-3 * fabs(r->lambda1), "printed (III.32) agrees at %d?", i);
+        GUARD(fabs(printed - r->lambda1) > 1e-3 * fabs(r->lambda1), "printed (III.32) agrees at %d?", i);
         ++found;
     }
-    CHECK(found > 3, "cases with chi != 1: %d", found);
+    GUARD(found > 3, "cases with chi != 1: %d", found);
     {
         couette_system s = {3, 0.9, 0.9, 2.0, 1.0};
         couette_impurity m = {0};
@@ -516,7 +536,11 @@ static void test_contract(void)
               !strcmp(couette_strerror(-2147483647 - 1), couette_strerror(-5)),
           "strerror of unknown codes: '%s'", couette_strerror(-5));
     CHECK(strcmp(couette_strerror(COUETTE_OK), "success") == 0, "strerror(OK)");
-    CHECK(strlen(COUETTE_VERSION_STRING) >= 5 && COUETTE_VERSION_MAJOR >= 0, "version");
+    {
+        char v[32];
+        snprintf(v, sizeof v, "%d.%d.%d", COUETTE_VERSION_MAJOR, COUETTE_VERSION_MINOR, COUETTE_VERSION_PATCH);
+        CHECK(!strcmp(v, COUETTE_VERSION_STRING), "version %s, numbers %s", COUETTE_VERSION_STRING, v);
+    }
     CHECK(couette_zeta_star(0.9) == 0.5 * (1 - 0.9), "zeta*");
 }
 

@@ -36,6 +36,9 @@ int main()
         long nb = cpp_ref_run(part, b.data(), cap);
         CHECK(na > 0 && na == nb && na <= cap, "%ld values in C++, %ld in C (room for %ld)", na, nb, cap);
         if (na != nb || na > cap) continue;
+        // not an empty comparison: a DSMC part starts with its init status and holds its
+        // particles, the others a few dozen values
+        CHECK(part >= CASES_KINETIC3 ? a[0] == (double)COUETTE_DSMC_OK && na > 10000 : na > 20, "%ld values, the first %g", na, a[0]);
         long bad = 0;
         for (long i = 0; i < na; ++i)
             if (std::memcmp(&a[i], &b[i], sizeof a[i]) != 0 && bad++ < 5)   // bitwise: NaN, -0 too

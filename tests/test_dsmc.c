@@ -136,19 +136,17 @@ static void test_walls(void)
         for (sp = 1; sp <= 2; ++sp) {
             couette_dsmc_particles p;
             long k;
-            couette_dsmc_get_particles(s, sp, &p);
-            if (p.n != (sp == 1 ? c.N1 : c.N2)) ++bad;
+            couette_dsmc_cell cell[100];
+            double tot = 0, N = sp == 1 ? c.N1 : c.N2;
+            int I;
+            if (couette_dsmc_get_particles(s, sp, &p) != COUETTE_DSMC_OK) { ++bad; continue; }
             for (k = 0; k < p.n; ++k)
                 if (!(p.y[k] >= -0.5 * c.L && p.y[k] <= 0.5 * c.L) || p.vx[k] != p.vx[k]) ++bad;
-        }
-        if (steps % 50 == 0) {
-            /* every particle is counted in exactly one layer */
-            couette_dsmc_cell cell[100];
-            double tot = 0;
-            int I;
-            couette_dsmc_instant(s, 2, cell);
-            for (I = 0; I < c.layers; ++I) tot += cell[I].n * c.N2 / c.layers;
-            if (fabs(tot - c.N2) > 1e-6 * c.N2) ++bad;
+            /* every particle is counted in exactly one layer (the counts the step's fields
+               came from) */
+            if (couette_dsmc_instant(s, sp, cell) != COUETTE_DSMC_OK) { ++bad; continue; }
+            for (I = 0; I < c.layers; ++I) tot += cell[I].n * N / c.layers;
+            if (fabs(tot - N) > 1e-6 * N) ++bad;
         }
     }
     CHECK(bad == 0, "%d violations of containment or conservation in %d steps", bad, steps);
@@ -238,7 +236,7 @@ static void test_arguments(void)
     void *mem;
     size_t n, ck;
     double *blk;
-    unsigned char *img;
+    unsigned char *img, *ref = 0;
     uint64_t g = 7, i = 7;
     int fails = 0;
     g_group = "arguments";
@@ -263,6 +261,8 @@ static void test_arguments(void)
     /* nothing sampled yet */
     fails += couette_dsmc_measure(s, 0.5, &b) != COUETTE_DSMC_ESTATE || couette_dsmc_profile(s, 2, -1, 1, cell) != COUETTE_DSMC_ESTATE;
     run_all(s);
+    ref = malloc(ck);
+    if (!ref || couette_dsmc_checkpoint_save(s, ref, ck) != COUETTE_DSMC_OK) { CHECK(0, "reference image"); ++fails; }
     fails += couette_dsmc_profile(0, 2, -1, 1, cell) != COUETTE_DSMC_EINVAL || couette_dsmc_profile(s, 3, -1, 1, cell) != COUETTE_DSMC_EINVAL ||
              couette_dsmc_profile(s, 2, c.batches, 1, cell) != COUETTE_DSMC_EINVAL ||
              couette_dsmc_profile(s, 2, -2, 1, cell) != COUETTE_DSMC_EINVAL || couette_dsmc_profile(s, 2, -1, 0, cell) != COUETTE_DSMC_EINVAL ||
@@ -291,7 +291,10 @@ static void test_arguments(void)
              couette_dsmc_init(img, ck, &c, 0, 0, 0) != COUETTE_DSMC_EINVAL || couette_dsmc_init(img, ck, &bad, 0, 0, &t) != COUETTE_DSMC_EINVAL ||
              t != 0;
     CHECK(fails == 0, "%d calls with bad arguments gave another status than documented", fails);
-    free(mem); free(blk); free(img);
+    /* the calls after the run left its state as it was: the same image, byte for byte */
+    CHECK(ref && couette_dsmc_checkpoint_save(s, img, ck) == COUETTE_DSMC_OK && memcmp(ref, img, ck) == 0,
+          "the state changed under calls with bad arguments");
+    free(mem); free(blk); free(img); free(ref);
 }
 
 /* The mean temperature at equilibrium between walls at T_w, from R independent runs
@@ -522,7 +525,7 @@ static void test_draw_factor(void)
     CHECK(fabs(S[0] - T12 / mu) < tol && fabs(S[1] - T12 / mu) < tol && fabs(S[2] - T12 / mu) < tol && fabs(S[3]) < tol,
           "draw covariance about the true centre xx %.4f yy %.4f zz %.4f xy %.4f (T12/mu = %.3f, tolerance %.4f)", S[0], S[1],
           S[2], S[3], T12 / mu, tol);
-    CHECK(fabs(C[3]) > 4 * tol && fabs(C[0] - (C[0] + C[1] + C[2]) / 3) > 4 * tol,
+    GUARD(fabs(C[3]) > 4 * tol && fabs(C[0] - (C[0] + C[1] + C[2]) / 3) > 4 * tol,
           "the isotropic compensation would miss by xy %.4f, xx %.4f (> 4 tolerances)", C[3], C[0] - (C[0] + C[1] + C[2]) / 3);
     free(mem);
 }
@@ -692,8 +695,8 @@ static void check_replay(const couette_dsmc_config *c, long stop)
     run_all(b);
     CHECK(memcmp(a, b, state_bytes(a)) == 0, "same seed, same parameters: bitwise the same state");
     CHECK(memcmp(a, r, state_bytes(a)) == 0, "checkpoint-resume: bitwise the same state as the uninterrupted run");
-    couette_dsmc_measure(a, 0.5, &ba);
-    couette_dsmc_measure(r, 0.5, &br);
+    CHECK(couette_dsmc_measure(a, 0.5, &ba) == COUETTE_DSMC_OK && couette_dsmc_measure(r, 0.5, &br) == COUETTE_DSMC_OK,
+          "measured");
     CHECK(ba.chi.value == br.chi.value && ba.chi.err == br.chi.err && ba.a.value == br.a.value &&
           ba.eta1.value == br.eta1.value && ba.phi1.err == br.phi1.err, "the same measurement");
     free(buf); free(ma); free(mb); free(mr);
@@ -719,6 +722,7 @@ static void test_determinism_and_checkpoints(void)
         couette_dsmc *s2;
         c2.seed = 2;
         s2 = make(&c2, &m2);
+        CHECK(s2 != 0, "init (another seed)");
         if (s2) { couette_dsmc_advance(s2, 200); CHECK(memcmp(a, s2, state_bytes(a)) != 0, "another seed"); free(m2); }
     }
     /* bad images */
@@ -801,7 +805,9 @@ static void test_theory(void)
     AGREE(b.eta, th.gas.eta, "eta (gas)");
     AGREE(b.N1, th.N1, "N1");
 #undef AGREE
-    CHECK(b.u1_minus_u2.value < 0.1, "|u1 - u2| = %g", b.u1_minus_u2.value);
+    /* the slip (signed; 0 in the model's normal state) */
+    CHECK(b.u1_minus_u2.ok && fabs(b.u1_minus_u2.value) <= 3 * b.u1_minus_u2.err + 0.01, "slip %g +- %g (0)",
+          b.u1_minus_u2.value, b.u1_minus_u2.err);
     free(mem);
 }
 
@@ -1102,7 +1108,7 @@ static void test_boltzmann_haff(void)
     couette_dsmc_config c;
     couette_dsmc *s;
     void *mem;
-    double a = 0.5, a2, zs, T0 = 0, t0 = 3.0, worst = 0, worst_m = 0;
+    double a = 0.5, a2, zs, T0 = 0, t0 = 3.0, worst = 0, worst_m = 0, S[5] = {0, 0, 0, 0, 0}, slope, sl_s, sl_m;
     int step;
     g_group = "boltzmann";
     couette_dsmc_config_default(&c);
@@ -1120,6 +1126,11 @@ static void test_boltzmann_haff(void)
         temperatures(s, 2, 1.0, T, &k);
         Tm = (T[0] + T[1] + T[2]) / 3;               /* in units of T_w */
         if (t < t0) continue;
+        {   /* 1/sqrt(T) is linear in t with the slope zeta/(2 sqrt(T)), = zeta*(1 + 3a2/16)/2
+               at n = 1 whatever T0: a least-squares fit */
+            double y = 1.0 / sqrt(Tm);
+            S[0] += 1; S[1] += t; S[2] += t * t; S[3] += y; S[4] += t * y;
+        }
         if (T0 == 0) { T0 = Tm; continue; }
         {   /* T = T0 / (1 + zeta0 (t - t0)/2)^2, zeta0 = zeta* sqrt(2 T0) (1 + 3a2/16), n = 1 */
             double z0 = zs * sqrt(T0) * (1 + 3 * a2 / 16), zm = zs * sqrt(T0);
@@ -1131,6 +1142,14 @@ static void test_boltzmann_haff(void)
     }
     CHECK(worst < (g_quick ? 0.02 : 0.01), "Haff (first Sonine): worst deviation %.4f (Maxwellian rate: %.4f)",
           worst, worst_m);
+    slope = (S[0] * S[4] - S[1] * S[3]) / (S[0] * S[2] - S[1] * S[1]);
+    sl_s = 0.5 * zs * (1 + 3 * a2 / 16);
+    sl_m = 0.5 * zs;
+    printf("   Haff: d(1/sqrt T)/dt = %.6f, first Sonine %.6f (%+.2f %%), Maxwellian rate %.6f (%+.2f %%)\n", slope, sl_s,
+           100 * (slope / sl_s - 1), sl_m, 100 * (slope / sl_m - 1));
+    /* the Sonine correction is +0.98 % of the rate; the fit's own error ~0.06 % (0.16 % in
+       the quick size): the full size tells the two apart (measured -0.14 % and +0.84 %) */
+    CHECK(fabs(slope / sl_s - 1) < (g_quick ? 0.008 : 0.004), "Haff's cooling rate %.6f, first Sonine %.6f", slope, sl_s);
     free(mem);
 }
 
@@ -1152,7 +1171,7 @@ static void test_boltzmann_viscosity(void)
     couette_dsmc_bulk b;
     double want = 1.016 * 5.0 / 3.0;
     g_group = "boltzmann";
-    if (g_quick) return;
+    if (g_quick) { printf("   (the viscosity run is left to the full size)\n"); return; }
     couette_dsmc_config_default(&c);
     c.model = COUETTE_DSMC_BOLTZMANN; c.alpha22 = c.alpha12 = 1.0; c.U = 1.5; c.L = 20; c.layers = 400;
     c.N2 = 100000; c.N1 = 0; c.start_sheared = 1;
@@ -1215,11 +1234,13 @@ static void test_boltzmann_determinism(void)
         long k;
         p.boundary = COUETTE_DSMC_PERIODIC; p.U = 0; p.alpha22 = 0.7; p.N1 = 100;
         q = make(&p, &mq);
+        CHECK(q != 0, "init (periodic)");
         if (q) {
-            couette_dsmc_get_particles(q, 2, &pp);
+            CHECK(couette_dsmc_get_particles(q, 2, &pp) == COUETTE_DSMC_OK, "particles");
             for (k = 0; k < pp.n; ++k) { P0[0] += pp.vx[k]; P0[1] += pp.vy[k]; P0[2] += pp.vz[k];
                                          E0 += pp.vx[k] * pp.vx[k] + pp.vy[k] * pp.vy[k] + pp.vz[k] * pp.vz[k]; }
             run_all(q);
+            CHECK(couette_dsmc_get_particles(q, 2, &pp) == COUETTE_DSMC_OK, "particles");   /* (they may have moved) */
             for (k = 0; k < pp.n; ++k) { P1[0] += pp.vx[k]; P1[1] += pp.vy[k]; P1[2] += pp.vz[k];
                                          E1 += pp.vx[k] * pp.vx[k] + pp.vy[k] * pp.vy[k] + pp.vz[k] * pp.vz[k]; }
             CHECK(fabs(P1[0] - P0[0]) < 1e-9 * pp.n && fabs(P1[1] - P0[1]) < 1e-9 * pp.n && fabs(P1[2] - P0[2]) < 1e-9 * pp.n,
@@ -1270,8 +1291,8 @@ static void test_replicas(void)
         CHECK(couette_dsmc_samples_get(s, blk + n * r, n) == COUETTE_DSMC_OK, "samples_get");
         CHECK(couette_dsmc_samples_get(s, blk + n * r, n - 1) == COUETTE_DSMC_ENOMEM, "samples_get, short buffer");
         if (r == 0) {
-            couette_dsmc_measure(s, 0.5, &b1);
-            couette_dsmc_measure_replicas(&c, blk, 1, 0.5, &bb);
+            CHECK(couette_dsmc_measure(s, 0.5, &b1) == COUETTE_DSMC_OK &&
+                  couette_dsmc_measure_replicas(&c, blk, 1, 0.5, &bb) == COUETTE_DSMC_OK, "measured, R = 1");
             for (k = 0; k < NEST; ++k)
                 if (memcmp(est(&b1, k), est(&bb, k), sizeof(couette_dsmc_estimate)) != 0) same1 = 0;
         }
@@ -1412,24 +1433,26 @@ static void test_error_bars(void)
         s = make(&cr, &mem);
         if (!s) { CHECK(0, "init"); free(blocks); return; }
         run_all(s);
-        couette_dsmc_measure(s, 0.5, &b);
-        couette_dsmc_samples_get(s, blocks + n * r, n);
+        CHECK(couette_dsmc_measure(s, 0.5, &b) == COUETTE_DSMC_OK && couette_dsmc_samples_get(s, blocks + n * r, n) == COUETTE_DSMC_OK,
+              "replica %d measured", r);
         couette_dsmc__src_init(&src, &s->cfg, s, 0, 1);   /* the naive error: single batches */
         couette_dsmc__levels(&src, 0.5, lev, nok);
         for (q = 0; q < 4; ++q) { x[q][r] = pick(&b, q)->value; e[q][r] = pick(&b, q)->err; e0[q][r] = lev[0][slot[q]]; }
         free(mem);
     }
     for (r = 0; r < P && !g_quick; ++r) {
-        couette_dsmc_measure_replicas(&c, blocks + n * G * r, G, 0.5, &p);
+        CHECK(couette_dsmc_measure_replicas(&c, blocks + n * G * r, G, 0.5, &p) == COUETTE_DSMC_OK, "pooled set %d", r);
         for (q = 0; q < 4; ++q) { xp[q][r] = pick(&p, q)->value; ep[q][r] = pick(&p, q)->err; }
     }
     for (q = 0; q < 4; ++q) {
         double z = spread_over_err(x[q], e[q], R), z0 = spread_over_err(x[q], e0[q], R);
-        double zp = g_quick ? 1.0 : spread_over_err(xp[q], ep[q], P);
+        double zp = g_quick ? 0.0 : spread_over_err(xp[q], ep[q], P);
         CHECK(z > 0.6 && z < 1.6, "%s: spread over %d runs / their errors = %.2f (1)", name[q], R, z);
         if (q == 0 && !g_quick) CHECK(z0 > 1.6, "the check would pass the naive error of chi too: %.2f", z0);
-        CHECK(zp > 0.4 && zp < 2.2, "%s: spread of %d pooled sets of %d / their errors = %.2f (1)", name[q], P, G, zp);
-        printf("   %-4s spread / error: %.2f (naive single-batch errors: %.2f), pooled sets %.2f\n", name[q], z, z0, zp);
+        if (!g_quick)   /* the quick build pools no sets: nothing to check */
+            CHECK(zp > 0.4 && zp < 2.2, "%s: spread of %d pooled sets of %d / their errors = %.2f (1)", name[q], P, G, zp);
+        if (g_quick) printf("   %-4s spread / error: %.2f (naive single-batch errors: %.2f)\n", name[q], z, z0);
+        else printf("   %-4s spread / error: %.2f (naive single-batch errors: %.2f), pooled sets %.2f\n", name[q], z, z0, zp);
     }
     free(blocks);
 }

@@ -20,7 +20,7 @@ static void totals(const couette_dsmc *s, double P[3], double *E)
     couette_dsmc_particles p;
     long k;
     P[0] = P[1] = P[2] = *E = 0.0;
-    if (couette_dsmc_get_particles(s, 2, &p) != COUETTE_DSMC_OK) return;
+    if (couette_dsmc_get_particles(s, 2, &p) != COUETTE_DSMC_OK) { CHECK(0, "get_particles"); return; }
     for (k = 0; k < p.n; ++k) {             /* m2 = 1 */
         P[0] += p.vx[k]; P[1] += p.vy[k]; P[2] += p.vz[k];
         *E += 0.5 * (p.vx[k] * p.vx[k] + p.vy[k] * p.vy[k] + p.vz[k] * p.vz[k]);
@@ -55,9 +55,18 @@ int main(void)
         if (sqrt(d) > dP) dP = sqrt(d);
         if (fabs(E - E0) > dE) dE = fabs(E - E0);
     }
-    relax = (long)(c.N2 * c.dt * steps);    /* nu = 1 at T_w and the mean density */
-    printf("   %ld steps, ~%ld relaxations: largest |P - P0| %.3g, |E - E0| %.3g\n", steps, relax, dP, dE);
-    CHECK(relax > 100000, "too short a run: %ld relaxations", relax);
+    {   /* the relaxations counted by the stepper, against nu = 1 at T_w and the mean density
+           (the gas's rate counts the other particles of its layer: (N - M)/N of it) */
+        uint64_t gas = 0, imp = 0;
+        double want = (c.N2 - c.layers) * c.dt * steps;
+        couette_dsmc_collisions(s, &gas, &imp);
+        relax = (long)gas;
+        printf("   %ld steps, %ld relaxations (%.0f expected): largest |P - P0| %.3g, |E - E0| %.3g\n", steps, relax,
+               want, dP, dE);
+        /* within 10 %: without the energy payback T walks (by ~25 % here), and the rate
+           goes as sqrt(T) (+4 % in that build; 0.5 % and 0.02 % in the other two) */
+        CHECK(relax > 100000 && fabs(relax / want - 1) < 0.1, "%ld relaxations, %.0f expected", relax, want);
+    }
     if (COUETTE_DSMC_PAYBACK & 1)
         CHECK(dP < conserved, "momentum not conserved: |P - P0| reached %.3g", dP);
     else

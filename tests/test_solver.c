@@ -41,7 +41,7 @@ static double g_amin[2][NALPHA], g_gmin[2][NALPHA];
 
 static void test_round_trips(long n)
 {
-    long k, fails = 0, inaccurate = 0, first = 0;
+    long k, fails = 0, inaccurate = 0, first = 0, skipped = 0;
     double worst = 0;
     int d, i;
     g_group = "round trips";
@@ -58,7 +58,7 @@ static void test_round_trips(long n)
         gm = g_gmin[dd - 2][j];
         /* half over [gamma_min, 2] (the draw), half over the continued branch */
         gamma = k % 2 ? gm + (2.0 - gm) * urand() : gm * urand();
-        if (couette_a_of_gamma(dd, alpha, gamma, &a) != COUETTE_OK) continue;   /* gamma_min itself */
+        if (couette_a_of_gamma(dd, alpha, gamma, &a) != COUETTE_OK) { ++skipped; continue; }   /* gamma_min itself */
         st = couette_gas_solve(dd, alpha, a, &g);
         if (st != COUETTE_OK) {
             if (fails++ < 5)
@@ -70,6 +70,7 @@ static void test_round_trips(long n)
         if (rel > worst) worst = rel;
         if (g.continued != (g.gamma < 0) && first++ < 3) printf("   continued flag wrong at gamma=%g\n", g.gamma);
     }
+    CHECK(skipped <= n / 10000, "%ld of %ld draws of gamma without an a(gamma)", skipped, n);
     CHECK(fails == 0, "%ld of %ld round trips gamma -> a -> couette_gas_solve failed", fails, n);
     CHECK(inaccurate == 0, "%ld round trips with a(gamma) != a (worst relative %.3g)", inaccurate, worst);
     CHECK(first == 0, "continued flags");
@@ -236,7 +237,7 @@ static void test_random_impurities(int n)
         s.alpha12 = 0.3 + 0.7 * urand();
         s.mu = exp(log(1e-3) + urand() * log(1e6));
         s.omega = exp(log(0.05) + urand() * log(400.0));
-        couette_a_min(s.d, s.alpha22, &am, &gm);
+        if (couette_a_min(s.d, s.alpha22, &am, &gm) != COUETTE_OK) { ++bad; continue; }
         ath = couette_a_threshold(s.d, s.alpha22);
         a = k % 2 ? am + (ath - am) * urand() : ath * (1 + 5 * urand());
         st = couette_impurity_solve(&s, a, &m);
@@ -258,7 +259,7 @@ static void test_random_impurities(int n)
             ++nok;
             couette__imp_eval(&s, g.gamma, a, m.chi * (1 - 1e-6), &o, &lo);
             couette__imp_eval(&s, g.gamma, a, m.chi * (1 + 1e-6), &o, &hi);
-            if (!(lo.phi < hi.phi)) {
+            if (!(lo.phi <= 0 && hi.phi >= 0 && lo.phi < hi.phi)) {
                 ++bad;
                 printf("   root not an upward crossing: chi %g\n", m.chi);
             }
