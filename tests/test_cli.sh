@@ -62,7 +62,8 @@ check "[ $rc -eq 0 ] && grep -q '^eta1	' '$T/bz.tsv' && grep -q '^p1_spread	' '$
 # than RUN for the same reason.
 . tests/progress.sh
 IRUN="--N2 20000 --N1 20000 --t-transient 4 --t-average 40 --batches 4 --seed 11"
-$SIM $IRUN --quiet >"$T/ai.tsv" 2>/dev/null
+$SIM $IRUN --quiet >"$T/ai.tsv" 2>"$T/err"; rc=$?
+check "[ $rc -eq 0 ] && [ -s '$T/ai.tsv' ]" "the uninterrupted run: exit $rc, $(cat "$T/err")"
 $SIM $IRUN --checkpoint "$T/ck" >"$T/b1.tsv" 2>"$T/b1.err" &
 pid=$!
 wait_until "reached '$T/b1.err' 20 || ! kill -0 $pid 2>/dev/null"
@@ -72,6 +73,7 @@ check "[ $rc -eq 130 ] && [ -s '$T/ck' ] && grep -q 'resume' '$T/b1.err'" "SIGIN
 $SIM --resume "$T/ck" --quiet >"$T/b.tsv" 2>"$T/b.err"; rc=$?
 check "[ $rc -eq 0 ] && cmp -s '$T/ai.tsv' '$T/b.tsv'" "resumed after SIGINT differs: $(diff "$T/ai.tsv" "$T/b.tsv" | head -5)"
 
+SMALL_CK="--N2 2000 --N1 2000 --t-transient 0.3 --t-average 0.6 --batches 2 --quiet"
 # killed without warning: resume from the last periodic checkpoint
 $SIM $IRUN --checkpoint "$T/ck2" --checkpoint-every 0.3 >/dev/null 2>"$T/k.err" &
 pid=$!
@@ -84,7 +86,9 @@ if [ -s "$T/ck2" ]; then
 else
     bad "no periodic checkpoint was written before SIGKILL"
 fi
-check "[ ! -e '$T/ck2.tmp' ] || true" "temporary file"
+# a run that checkpoints often and ends normally leaves its checkpoint and no FILE.tmp
+$SIM $SMALL_CK --checkpoint "$T/ck3" --checkpoint-every 0.05 >/dev/null 2>"$T/err"; rc=$?
+check "[ $rc -eq 0 ] && [ -s '$T/ck3' ] && [ ! -e '$T/ck3.tmp' ]" "checkpoints written atomically: exit $rc, $(ls "$T" | grep ck3)"
 
 # unusable checkpoints: clear error, exit 1
 head -c 1000 "$T/ck" > "$T/trunc"

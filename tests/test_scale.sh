@@ -45,9 +45,9 @@ check "awk -F'\t' 'NF != 5 { bad = 1 } NR > 1 && \$5 != \"0\" && \$5 != \"1\" &&
 $SIM --N2 20000 --N1 0 --t-transient 1 --t-average 3 --batches 2 --replicas 2 --quiet >"$T/gas.tsv" 2>/dev/null
 check "awk -F'\t' '\$1 == \"chi\" && \$2 == \"-\" && \$5 == \"-\" { c = 1 } \$1 == \"eta\" && \$5 != \"-\" { e = 1 } END { exit !(c && e) }' '$T/gas.tsv'" \
       "gas-only replicas: err_ok '-' where undefined: $(grep -e '^chi' -e '^eta	' "$T/gas.tsv" | tr '\n' ' ')"
-$SIM $RUN >"$T/plain.tsv" 2>/dev/null
-$SIM $RUN --replicas 1 --threads 4 >"$T/one.tsv" 2>/dev/null
-check "cmp -s '$T/plain.tsv' '$T/one.tsv'" "--replicas 1 differs from the plain run"
+$SIM $RUN >"$T/plain.tsv" 2>/dev/null; rc=$?
+$SIM $RUN --replicas 1 --threads 4 >"$T/one.tsv" 2>/dev/null; rc2=$?
+check "[ $rc -eq 0 ] && [ $rc2 -eq 0 ] && [ -s '$T/plain.tsv' ] && cmp -s '$T/plain.tsv' '$T/one.tsv'" "--replicas 1 differs from the plain run (exit $rc, $rc2)"
 check "! cmp -s '$T/plain.tsv' '$T/r1.tsv'" "3 replicas print what one prints"
 
 # ---- the same under ThreadSanitizer: a set with progress and checkpoints, a sweep
@@ -62,9 +62,12 @@ if [ -x "$SIMTSAN" ]; then
     printf '%s --replicas 2\n%s --seed 4\n%s --seed 5 --replicas 3\n' "$TINY" "$TINY" "$TINY" >"$T/tpoints"
     TSAN_OPTIONS="halt_on_error=1" $SIMTSAN --sweep "$T/tpoints" --out "$T/tsw" --threads 2 >"$T/tsan.out" 2>"$T/tsan.err" &
     pid=$!
-    sleep 1
+    # interrupted once a point runs (its checkpoint is written at its start)
+    wait_until "ls '$T/tsw/' 2>/dev/null | grep -q 'ckpt' || ! kill -0 $pid 2>/dev/null"
     kill -INT $pid 2>/dev/null
-    wait $pid
+    wait $pid; rc=$?
+    check "[ $rc -eq 130 ] && grep -q '^point .* interrupted (line [0-9]*, rank 0): rerun the sweep' '$T/tsan.out'" \
+          "ThreadSanitizer, a sweep interrupted: exit $rc, $(tail -n 3 "$T/tsan.out")"
     TSAN_OPTIONS="halt_on_error=1" $SIMTSAN --sweep "$T/tpoints" --out "$T/tsw" --threads 2 >>"$T/tsan.out" 2>>"$T/tsan.err"; rc=$?
     check "[ $rc -eq 0 ] && ! grep -q ThreadSanitizer '$T/tsan.err' && grep -q '^sweep: 3 points' '$T/tsan.out'" \
           "ThreadSanitizer, a sweep: exit $rc, $(grep -m 3 -e ThreadSanitizer -e 'Location\|Previous' "$T/tsan.err")"
@@ -90,7 +93,8 @@ fi
 
 # ---- a set killed without warning, resumed: the uninterrupted output ----
 LONG="--N2 20000 --N1 20000 --t-transient 2 --t-average 20 --batches 4 --seed 7 --quiet --replicas 3"
-$SIM $LONG --threads 2 >"$T/long.tsv" 2>"$T/err"
+$SIM $LONG --threads 2 >"$T/long.tsv" 2>"$T/err"; rc=$?
+check "[ $rc -eq 0 ] && [ -s '$T/long.tsv' ]" "the uninterrupted set: exit $rc, $(cat "$T/err")"
 $SIM $LONG --threads 2 --checkpoint "$T/ck" --checkpoint-every 0.2 >/dev/null 2>&1 &
 pid=$!
 wait_until "[ -s '$T/ck.0' ] && [ \$(cpu_ticks $pid) -ge 30 ] || ! kill -0 $pid 2>/dev/null"
@@ -176,7 +180,7 @@ $SIM $P2 --quiet >"$T/d.two.L4.tsv" 2>/dev/null
 $SIM $P3 --quiet --threads 1 >"$T/d.p003.tsv" 2>/dev/null
 wait
 for tag in one two.L4 p003; do
-    check "cmp -s '$T/d.$tag.tsv' '$T/sw/$tag.tsv'" "sweep point $tag differs from its direct run: $(diff "$T/d.$tag.tsv" "$T/sw/$tag.tsv" 2>&1 | head -3)"
+    check "[ -s '$T/d.$tag.tsv' ] && cmp -s '$T/d.$tag.tsv' '$T/sw/$tag.tsv'" "sweep point $tag differs from its direct run: $(diff "$T/d.$tag.tsv" "$T/sw/$tag.tsv" 2>&1 | head -3)"
     check "grep -q 'point $tag' '$T/sw/$tag.log'" "no log of point $tag"
 done
 # rerun once more: everything skipped, nothing changed
