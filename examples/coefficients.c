@@ -59,6 +59,13 @@ static int parse_double(const char *s, double *v)
     return errno == 0 && end != s && *end == '\0';
 }
 
+/* a finite number: the points of lists and ranges (a NaN or Inf there is bad usage,
+   not a point to skip) */
+static int parse_finite(const char *s, double *v)
+{
+    return parse_double(s, v) && *v - *v == 0;
+}
+
 static int parse_list(const char *s, double *out, int max)
 {
     int n = 0;
@@ -68,7 +75,7 @@ static int parse_list(const char *s, double *out, int max)
         if (k == 0 || k >= sizeof buf || n >= max) return -1;
         memcpy(buf, s, k);
         buf[k] = '\0';
-        if (!parse_double(buf, &out[n++])) return -1;
+        if (!parse_finite(buf, &out[n++])) return -1;
         s += k;
         if (*s == ',') ++s;
     }
@@ -88,7 +95,7 @@ static int parse_range(const char *s, double *out, int max)
     q = strchr(p, ':');
     if (!q) return -1;
     *q++ = '\0';
-    if (!parse_double(buf, &a) || !parse_double(p, &b) || !parse_double(q, &nd)) return -1;
+    if (!parse_finite(buf, &a) || !parse_finite(p, &b) || !parse_double(q, &nd)) return -1;
     if (!(nd >= 1 && nd <= max) || nd != (int)nd) return -1;
     n = (int)nd;
     for (i = 0; i < n; ++i) out[i] = n == 1 ? a : a + (b - a) * i / (n - 1);

@@ -63,7 +63,9 @@ check "[ $rc -eq 0 ] && grep -q '^couette [0-9]' '$T/o'" "--version"
 
 # usage errors
 for args in "--bogus" "--bogus 1" "--d 4" "--d" "--alpha22 abc" "--alpha22 1.5" "--mu -1" "--a 1,x" "--a ''" \
-            "--a-range 1:2:0" "--a-range 1:2" "--a2-range 1:2:2.5" "--thresholds 0:1"; do
+            "--a-range 1:2:0" "--a-range 1:2" "--a2-range 1:2:2.5" "--thresholds 0:1" \
+            "--alpha22 nan" "--mu inf" "--omega 0" "--a nan,1" "--a 1,inf" "--a-range 0:inf:3" "--gamma -inf" \
+            "--thresholds nan:1:2"; do
     eval "$CO $args" >"$T/o" 2>"$T/e"; rc=$?
     check "[ $rc -eq 2 ] && [ -s '$T/e' ] && [ ! -s '$T/o' ]" "'$args': exit $rc, stderr '$(head -c 80 "$T/e")', stdout $(wc -c <"$T/o") bytes"
 done
