@@ -303,13 +303,24 @@ static int save_checkpoint(const char *path, const couette_dsmc *sim, FILE *log)
     return ok;
 }
 
+/* the whole of a regular file (a directory, fifo or device is refused with EISDIR or
+   ESPIPE: a directory's ftell is LONG_MAX on Linux, which had come out as "Cannot
+   allocate memory") */
 static void *read_file(const char *path, size_t *size)
 {
     FILE *f = fopen(path, "rb");
     char *buf = 0;
     long n;
     int err;
+    struct stat st;
     if (!f) return 0;
+    if (fstat(fileno(f), &st) != 0) err = errno;
+    else err = S_ISREG(st.st_mode) ? 0 : S_ISDIR(st.st_mode) ? EISDIR : ESPIPE;
+    if (err) {
+        fclose(f);
+        errno = err;
+        return 0;
+    }
     if (fseek(f, 0, SEEK_END) == 0 && (n = ftell(f)) >= 0 && fseek(f, 0, SEEK_SET) == 0) {
         buf = malloc(n > 0 ? (size_t)n : 1);
         if (buf && fread(buf, 1, (size_t)n, f) != (size_t)n) { free(buf); buf = 0; errno = EIO; }

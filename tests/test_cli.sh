@@ -99,6 +99,14 @@ $SIM --resume "$T/foreign" >"$T/out" 2>"$T/err"; rc=$?
 check "[ $rc -eq 1 ] && grep -q 'not a usable checkpoint' '$T/err'" "foreign file: exit $rc"
 $SIM --resume "$T/missing" >"$T/out" 2>"$T/err"; rc=$?
 check "[ $rc -eq 1 ] && [ -s '$T/err' ]" "missing file: exit $rc"
+# a directory or a device where a file is read: named as such (a directory had given
+# "Cannot allocate memory"), exit 1 (--resume) and 2 (--sweep)
+$SIM --resume "$T" >"$T/out" 2>"$T/err"; rc=$?
+check "[ $rc -eq 1 ] && grep -q 'Is a directory' '$T/err'" "--resume DIR: exit $rc, $(cat "$T/err")"
+$SIM --sweep "$T" --out "$T/dsw" >"$T/out" 2>"$T/err"; rc=$?
+check "[ $rc -eq 2 ] && grep -q 'Is a directory' '$T/err'" "--sweep DIR: exit $rc, $(cat "$T/err")"
+$SIM --resume /dev/null >"$T/out" 2>"$T/err"; rc=$?
+check "[ $rc -eq 1 ] && grep -q 'cannot read' '$T/err'" "--resume /dev/null: exit $rc, $(cat "$T/err")"
 
 # a hostile checkpoint (checksum right, one particle at y = 1e6): the reason, exit 1
 SMALL="--N2 2000 --N1 2000 --t-transient 0.3 --t-average 0.6 --batches 2 --quiet"
