@@ -65,10 +65,7 @@ IRUN="--N2 20000 --N1 20000 --t-transient 4 --t-average 40 --batches 4 --seed 11
 $SIM $IRUN --quiet >"$T/ai.tsv" 2>"$T/err"; rc=$?
 check "[ $rc -eq 0 ] && [ -s '$T/ai.tsv' ]" "the uninterrupted run: exit $rc, $(cat "$T/err")"
 $SIM $IRUN --checkpoint "$T/ck" >"$T/b1.tsv" 2>"$T/b1.err" &
-pid=$!
-wait_until "reached '$T/b1.err' 20 || ! kill -0 $pid 2>/dev/null"
-kill -INT $pid 2>/dev/null
-wait $pid; rc=$?
+signal_when INT $! "reached '$T/b1.err' 20"
 check "[ $rc -eq 130 ] && [ -s '$T/ck' ] && grep -q 'resume' '$T/b1.err'" "SIGINT: exit $rc (130 expected; the run may have been too fast), $(cat "$T/b1.err")"
 $SIM --resume "$T/ck" --quiet >"$T/b.tsv" 2>"$T/b.err"; rc=$?
 check "[ $rc -eq 0 ] && cmp -s '$T/ai.tsv' '$T/b.tsv'" "resumed after SIGINT differs: $(diff "$T/ai.tsv" "$T/b.tsv" | head -5)"
@@ -76,10 +73,7 @@ check "[ $rc -eq 0 ] && cmp -s '$T/ai.tsv' '$T/b.tsv'" "resumed after SIGINT dif
 SMALL_CK="--N2 2000 --N1 2000 --t-transient 0.3 --t-average 0.6 --batches 2 --quiet"
 # killed without warning: resume from the last periodic checkpoint
 $SIM $IRUN --checkpoint "$T/ck2" --checkpoint-every 0.3 >/dev/null 2>"$T/k.err" &
-pid=$!
-wait_until "reached '$T/k.err' 30 && [ -s '$T/ck2' ] || ! kill -0 $pid 2>/dev/null"
-kill -KILL $pid 2>/dev/null
-wait $pid 2>/dev/null
+signal_when KILL $! "reached '$T/k.err' 30 && [ -s '$T/ck2' ]" 2>/dev/null
 if [ -s "$T/ck2" ]; then
     $SIM --resume "$T/ck2" --quiet >"$T/c.tsv" 2>"$T/c.err"; rc=$?
     check "[ $rc -eq 0 ] && cmp -s '$T/ai.tsv' '$T/c.tsv'" "resumed after SIGKILL differs"
@@ -133,10 +127,7 @@ check "[ $rc -eq 0 ] && [ ! -e '$T/early.tsv' ] && grep -q 'before the resumed s
 
 # interrupted without --checkpoint: exit 130, said that the state is lost, no summary
 $SIM $IRUN >"$T/out" 2>"$T/l.err" &
-pid=$!
-wait_until "reached '$T/l.err' 20 || ! kill -0 $pid 2>/dev/null"
-kill -INT $pid 2>/dev/null
-wait $pid; rc=$?
+signal_when INT $! "reached '$T/l.err' 20"
 check "[ $rc -eq 130 ] && [ ! -s '$T/out' ] && grep -q 'no --checkpoint given, state lost' '$T/l.err'" \
       "SIGINT without --checkpoint: exit $rc, $(tail -c 200 "$T/l.err")"
 

@@ -61,11 +61,8 @@ if [ -x "$SIMTSAN" ]; then
           "ThreadSanitizer, a set: exit $rc, $(grep -m 3 -e ThreadSanitizer -e 'Location\|Previous' "$T/tsan.err")"
     printf '%s --replicas 2\n%s --seed 4\n%s --seed 5 --replicas 3\n' "$TINY" "$TINY" "$TINY" >"$T/tpoints"
     TSAN_OPTIONS="halt_on_error=1" $SIMTSAN --sweep "$T/tpoints" --out "$T/tsw" --threads 2 >"$T/tsan.out" 2>"$T/tsan.err" &
-    pid=$!
     # interrupted once a point runs (its checkpoint is written at its start)
-    wait_until "ls '$T/tsw/' 2>/dev/null | grep -q 'ckpt' || ! kill -0 $pid 2>/dev/null"
-    kill -INT $pid 2>/dev/null
-    wait $pid; rc=$?
+    signal_when INT $! "ls '$T/tsw/' 2>/dev/null | grep -q 'ckpt'"
     check "[ $rc -eq 130 ] && grep -q '^point .* interrupted (line [0-9]*, rank 0): rerun the sweep' '$T/tsan.out'" \
           "ThreadSanitizer, a sweep interrupted: exit $rc, $(tail -n 3 "$T/tsan.out")"
     TSAN_OPTIONS="halt_on_error=1" $SIMTSAN --sweep "$T/tpoints" --out "$T/tsw" --threads 2 >>"$T/tsan.out" 2>>"$T/tsan.err"; rc=$?
@@ -97,9 +94,7 @@ $SIM $LONG --threads 2 >"$T/long.tsv" 2>"$T/err"; rc=$?
 check "[ $rc -eq 0 ] && [ -s '$T/long.tsv' ]" "the uninterrupted set: exit $rc, $(cat "$T/err")"
 $SIM $LONG --threads 2 --checkpoint "$T/ck" --checkpoint-every 0.2 >/dev/null 2>&1 &
 pid=$!
-wait_until "[ -s '$T/ck.0' ] && [ \$(cpu_ticks $pid) -ge 30 ] || ! kill -0 $pid 2>/dev/null"
-kill -KILL $pid 2>/dev/null
-wait $pid 2>/dev/null; rc=$?
+signal_when KILL $pid "[ -s '$T/ck.0' ] && [ \$(cpu_ticks $pid) -ge 30 ]" 2>/dev/null
 check "[ $rc -eq 137 ]" "the set ended before SIGKILL (exit $rc): too fast to test"
 check "[ -s '$T/ck' ] && [ -s '$T/ck.0' ]" "no manifest or replica file before SIGKILL: $(ls "$T")"
 $SIM --resume "$T/ck" --threads 2 --quiet >"$T/k.tsv" 2>"$T/err"; rc=$?
@@ -108,9 +103,7 @@ check "[ $rc -eq 0 ] && cmp -s '$T/long.tsv' '$T/k.tsv'" "resumed after SIGKILL 
 # interrupted by SIGINT with 2 threads, resumed by 3 ranks (or 1 thread): the same again
 $SIM $LONG --threads 2 --checkpoint "$T/ci" --checkpoint-every 100 >"$T/out" 2>"$T/err" &
 pid=$!
-wait_until "[ \$(cpu_ticks $pid) -ge 30 ] || ! kill -0 $pid 2>/dev/null"
-kill -INT $pid 2>/dev/null
-wait $pid; rc=$?
+signal_when INT $pid "[ \$(cpu_ticks $pid) -ge 30 ]"
 check "[ $rc -eq 130 ] && grep -q 'continue with --resume' '$T/err' && [ ! -s '$T/out' ]" "SIGINT: exit $rc (130 expected), $(cat "$T/err")"
 if [ -n "$MPIRUN" ]; then
     $MPIRUN -n 3 $SIMMPI --resume "$T/ci" --threads 1 --quiet >"$T/i.tsv" 2>"$T/err"; rc=$?
