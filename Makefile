@@ -82,7 +82,7 @@ $(B)/test_simd_gnu: tests/simd_a.c tests/simd_b.c tests/simd_run.h $(DHDR) | $(B
 
 # C++ hosts: both headers as C++ (their _STATIC copy) against the C copy of
 # tests/cpp_ref.c, bitwise; $(CXX) at C++11, $(CLANGXX) at C++11 and C++17
-CPPTEST := tests/test_cpp.cpp tests/cpp_cases.h tests/check.h $(B)/cpp_ref.o $(HDR) $(DHDR)
+CPPTEST := tests/test_cpp.cpp tests/cpp_cases.h tests/cases_compare.h tests/check.h $(B)/cpp_ref.o $(HDR) $(DHDR)
 $(B)/cpp_ref.o: tests/cpp_ref.c tests/cpp_cases.h $(HDR) $(DHDR) | $(B)
 	$(CC) $(CFLAGS) -std=c99 $(WARN) -c -o $@ $<
 $(B)/test_cpp11: $(CPPTEST)
@@ -96,7 +96,7 @@ $(B)/test_cpp17_clang: $(CPPTEST)
 	$(CLANGXX) $(CXXFLAGS) -std=c++17 $(WARN) -o $@ $< $(B)/cpp_ref.o $(LDLIBS)
 # compile-only, both compilers, C++11 to C++20: the headers alone (declarations, and
 # the extern implementation) and the test unit (the _STATIC implementation)
-$(B)/cpp_syntax.ok: tests/cpp_headers.cpp tests/test_cpp.cpp tests/cpp_cases.h tests/check.h $(HDR) $(DHDR) | $(B)
+$(B)/cpp_syntax.ok: tests/cpp_headers.cpp tests/test_cpp.cpp tests/cpp_cases.h tests/cases_compare.h tests/check.h $(HDR) $(DHDR) | $(B)
 	@for cxx in "$(CXX)" "$(CLANGXX)"; do for std in c++11 c++14 c++17 c++20; do \
 	    echo "$$cxx -std=$$std $(WARN) -fsyntax-only: headers, extern and static implementation"; \
 	    $$cxx -std=$$std $(WARN) -fsyntax-only tests/cpp_headers.cpp && \
@@ -109,7 +109,7 @@ $(B)/cpp_syntax.ok: tests/cpp_headers.cpp tests/test_cpp.cpp tests/cpp_cases.h t
 # functions must call none directly (tests/test_overrides.sh reads its symbols), and
 # give the plain copy's bits; built by $(CC) with -fno-builtin (so that no direct
 # fabs or floor hides as an inlined instruction) and by $(CLANG) for this CPU
-OVRTEST := tests/test_overrides.c tests/override_fns.h tests/cpp_cases.h tests/check.h $(B)/cpp_ref.o $(HDR) $(DHDR)
+OVRTEST := tests/test_overrides.c tests/override_fns.h tests/cpp_cases.h tests/cases_compare.h tests/check.h $(B)/cpp_ref.o $(HDR) $(DHDR)
 $(B)/override_impl.o: tests/override_impl.c tests/override_fns.h $(HDR) $(DHDR) | $(B)
 	$(CC) $(CFLAGS) -fno-builtin -std=c99 $(WARN) -c -o $@ $<
 $(B)/override_impl_clang.o: tests/override_impl.c tests/override_fns.h $(HDR) $(DHDR) | $(B)

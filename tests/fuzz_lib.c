@@ -41,6 +41,25 @@
         if (!(cond)) { fprintf(stderr, "fuzz_lib: check failed: %s (line %d)\n", #cond, __LINE__); abort(); } \
     } while (0)
 
+/* a command line of NUL-separated words (text[0..size), text[size] = 0) split into
+   argv as main gets it, then parsed and finished as main does: the status, the reason
+   in msg */
+static int parse_words(char *text, size_t size, options *o, char *msg, size_t len)
+{
+    char *argv[65];
+    int argc = 1, st;
+    size_t i, start = 0;
+    argv[0] = (char *)"couette-sim";
+    for (i = 0; i <= size && argc < 64; ++i)
+        if (text[i] == 0) { argv[argc++] = text + start; start = i + 1; }
+    argv[argc] = 0;
+    options_default(o);
+    msg[0] = 0;
+    st = parse_options(argc, argv, FROM_CLI, o, msg, len);
+    if (!st && !o->help) st = options_finish(o, FROM_CLI, msg, len);
+    return st;
+}
+
 #ifndef FUZZ_MAKE_SEEDS            /* the targets */
 #include "particles_ok.h"
 #include "points_ok.h"
@@ -118,22 +137,14 @@ static void fuzz_points(const uint8_t *data, size_t size)
 
 static void fuzz_options(const uint8_t *data, size_t size)
 {
-    char *text = (char *)malloc(size + 1), *argv[65];
-    int argc = 1, st;
-    size_t i, start = 0;
+    char *text = (char *)malloc(size + 1);
+    int st;
     options o;
     char msg[512];
     FUZZ_CHECK(text);
     memcpy(text, data, size);
     text[size] = 0;
-    argv[0] = (char *)"couette-sim";
-    for (i = 0; i <= size && argc < 64; ++i)
-        if (text[i] == 0) { argv[argc++] = text + start; start = i + 1; }
-    argv[argc] = 0;
-    options_default(&o);
-    msg[0] = 0;
-    st = parse_options(argc, argv, FROM_CLI, &o, msg, sizeof msg);     /* as main does */
-    if (!st && !o.help) st = options_finish(&o, FROM_CLI, msg, sizeof msg);
+    st = parse_words(text, size, &o, msg, sizeof msg);
     if (st) FUZZ_CHECK(msg[0] != 0 && printable(msg));   /* (main prints it to stderr) */
     else if (!o.help && !o.resume && !o.sweep) {  /* (a resumed run's configuration is its
                                                      checkpoint's, a sweep's its points') */
@@ -282,20 +293,12 @@ static int seed_block(int i, int r, double *blk, size_t n)
    which couette-sim does not have) */
 static int seed_refused(const char *opts, size_t size)
 {
-    char text[1024], *argv[65], msg[512];
-    int argc = 1, st;
-    size_t i, start = 0;
+    char text[1024], msg[512];
+    int st;
     options o;
-    if (size > sizeof text) return 1;
+    if (size == 0 || size > sizeof text) return 1;
     memcpy(text, opts, size);              /* size counts the terminating 0 */
-    argv[0] = (char *)"couette-sim";
-    for (i = 0; i < size && argc < 64; ++i)
-        if (text[i] == 0) { argv[argc++] = text + start; start = i + 1; }
-    argv[argc] = 0;
-    options_default(&o);
-    msg[0] = 0;
-    st = parse_options(argc, argv, FROM_CLI, &o, msg, sizeof msg);
-    if (!st) st = options_finish(&o, FROM_CLI, msg, sizeof msg);
+    st = parse_words(text, size - 1, &o, msg, sizeof msg);
     if (st) fprintf(stderr, "fuzz_lib_seeds: the command-line seed is refused: %s\n", msg);
     return st != 0;
 }

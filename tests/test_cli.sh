@@ -9,10 +9,8 @@ SIM=${SIM:-build/couette-sim}
 FUZZ=${FUZZ:-build/fuzz_checkpoint}
 T=$(mktemp -d "${TMPDIR:-/tmp}/couette-cli.XXXXXX")
 trap 'rm -rf "$T"' EXIT
-pass=0; fail=0
-ok()  { pass=$((pass + 1)); }
-bad() { fail=$((fail + 1)); echo "FAIL [cli] $*"; }
-check() { if eval "$1"; then ok; else bad "$2"; fi; }
+GROUP=cli
+. tests/check.sh
 
 # usage errors: exit status 2 and a message on stderr, nothing on stdout
 for args in "--bogus 1" "--N2 0" "--N1 -1" "--L -1" "--L 0" "--L nan" "--dt 1" "--mu abc" \
@@ -152,5 +150,4 @@ for ck in "$T/nodir/x.ckpt" "$T/afile/x.ckpt"; do
     check "[ $rc -eq 2 ] && [ ! -s '$T/out' ] && grep -q 'not writable; nothing run' '$T/err'" "unwritable --checkpoint '$ck': exit $rc, $(cat "$T/err")"
 done
 
-echo "$pass passed, $fail failed"
-[ "$fail" -eq 0 ]
+finish

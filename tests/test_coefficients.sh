@@ -8,10 +8,8 @@
 CO=${CO:-build/coefficients}
 T=$(mktemp -d "${TMPDIR:-/tmp}/couette-coef.XXXXXX")
 trap 'rm -rf "$T"' EXIT
-pass=0; fail=0
-ok()  { pass=$((pass + 1)); }
-bad() { fail=$((fail + 1)); echo "FAIL [coefficients] $*"; }
-check() { if eval "$1"; then ok; else bad "$2"; fi; }
+GROUP=coefficients
+. tests/check.sh
 
 # the default grid in d = 2 and 3, from the elastic gas to strong inelasticity: every
 # point solves, 50 rows of 26 columns, a increasing to 10, the first at a_min (1 + 1e-9)
@@ -70,5 +68,4 @@ for args in "--bogus" "--bogus 1" "--d 4" "--d" "--alpha22 abc" "--alpha22 1.5" 
     check "[ $rc -eq 2 ] && [ -s '$T/e' ] && [ ! -s '$T/o' ]" "'$args': exit $rc, stderr '$(head -c 80 "$T/e")', stdout $(wc -c <"$T/o") bytes"
 done
 
-echo "$pass passed, $fail failed"
-[ "$fail" -eq 0 ]
+finish

@@ -5,8 +5,6 @@
 // every value must be bitwise the same in both languages.
 #include <cmath>      // what a C++ host includes before us
 #include <cstdio>
-#include <cstring>
-#include <vector>
 
 #define COUETTE_STATIC
 #define COUETTE_IMPLEMENTATION
@@ -18,33 +16,13 @@
 #include "../couette_dsmc.h"
 #include "cpp_cases.h"
 #include "check.h"
+#include "cases_compare.h"
 
 extern "C" long cpp_ref_run(int part, double *v, long cap);
 
 int main()
 {
-    static const char *const names[CASES_PARTS] = {
-        "special functions", "integrals", "gas", "impurity",
-        "DSMC kinetic d = 3", "DSMC kinetic d = 2", "DSMC Boltzmann"
-    };
-    const long cap = 200000;
-    std::vector<double> a(cap), b(cap);
-    std::vector<const char *> what(cap);
-    for (int part = 0; part < CASES_PARTS; ++part) {
-        g_group = names[part];
-        long na = cases_run(part, a.data(), what.data(), cap);
-        long nb = cpp_ref_run(part, b.data(), cap);
-        CHECK(na > 0 && na == nb && na <= cap, "%ld values in C++, %ld in C (room for %ld)", na, nb, cap);
-        if (na != nb || na > cap) continue;
-        // not an empty comparison: a DSMC part starts with its init status and holds its
-        // particles, the others a few dozen values
-        CHECK(part >= CASES_KINETIC3 ? a[0] == (double)COUETTE_DSMC_OK && na > 10000 : na > 20, "%ld values, the first %g", na, a[0]);
-        long bad = 0;
-        for (long i = 0; i < na; ++i)
-            if (std::memcmp(&a[i], &b[i], sizeof a[i]) != 0 && bad++ < 5)   // bitwise: NaN, -0 too
-                std::printf("   %s [%ld]: C++ %a, C %a\n", what[i], i, a[i], b[i]);
-        CHECK(bad == 0, "%ld of %ld values differ between the C++ and the C copy", bad, na);
-    }
+    cases_compare_all(cpp_ref_run, "the C++ copy", "the C copy");
     std::printf("%d passed, %d failed\n", g_pass, g_fail);
     return g_fail != 0;
 }

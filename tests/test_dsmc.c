@@ -158,6 +158,13 @@ static void test_walls(void)
    the mean velocity and the temperature m sum |v - u|^2 / (d (n - 1)) (summed here in
    two passes about the mean, the library in one from the raw sums), a layer with
    fewer than 2 particles reporting u = 0, T = 0; in d = 2 no particle has z motion. */
+/* the layer of y (y = +L/2 in the last) */
+static int instant_layer(double y, double L, double dy, int M)
+{
+    const int J = (int)((y + 0.5 * L) / dy);
+    return J < M ? J : M - 1;
+}
+
 static void test_instant(void)
 {
     enum { M = 16 };
@@ -186,17 +193,16 @@ static void test_instant(void)
                 couette_dsmc_get_particles(s, sp, &p);
                 if (couette_dsmc_instant(s, sp, cell) != COUETTE_DSMC_OK) { ++bad; continue; }
                 for (k = 0; k < p.n; ++k) {
-                    int J = (int)((p.y[k] + 0.5 * c.L) / dy);
-                    J = J < M ? J : M - 1;
+                    const int J = instant_layer(p.y[k], c.L, dy, M);
                     cnt[J] += 1; u[J][0] += p.vx[k]; u[J][1] += p.vy[k]; u[J][2] += p.vz[k];
                     if (d == 2 && p.vz[k] != 0) ++bad;
                 }
                 for (I = 0; I < M; ++I)
                     if (cnt[I] > 0) { u[I][0] /= cnt[I]; u[I][1] /= cnt[I]; u[I][2] /= cnt[I]; }
                 for (k = 0; k < p.n; ++k) {
-                    int J = (int)((p.y[k] + 0.5 * c.L) / dy), j;
+                    const int J = instant_layer(p.y[k], c.L, dy, M);
                     const double v[3] = {p.vx[k], p.vy[k], p.vz[k]};
-                    J = J < M ? J : M - 1;
+                    int j;
                     for (j = 0; j < 3; ++j) t[J] += (v[j] - u[J][j]) * (v[j] - u[J][j]);
                 }
                 for (I = 0; I < M; ++I) {

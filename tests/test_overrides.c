@@ -12,6 +12,7 @@
 #include "../couette_dsmc.h"
 #include "cpp_cases.h"
 #include "check.h"
+#include "cases_compare.h"
 #include "override_fns.h"
 
 long cpp_ref_run(int part, double *v, long cap);
@@ -81,30 +82,8 @@ static void checkpoint_round_trip(void)
 
 int main(void)
 {
-    static const char *const names[CASES_PARTS] = {
-        "special functions", "integrals", "gas", "impurity",
-        "DSMC kinetic d = 3", "DSMC kinetic d = 2", "DSMC Boltzmann"
-    };
-    const long cap = 200000;
-    double *a = (double *)malloc(cap * sizeof *a), *b = (double *)malloc(cap * sizeof *b);
-    const char **what = (const char **)malloc(cap * sizeof *what);
-    int part, k;
-    if (!a || !b || !what) { printf("0 passed, 1 failed\n"); return 1; }
-    for (part = 0; part < CASES_PARTS; ++part) {
-        long na, nb, i, bad = 0;
-        g_group = names[part];
-        na = cases_run(part, a, what, cap);
-        nb = cpp_ref_run(part, b, cap);
-        CHECK(na > 0 && na == nb && na <= cap, "%ld values with the overrides, %ld without", na, nb);
-        if (na != nb || na > cap) continue;
-        /* not an empty comparison: a DSMC part starts with its init status and holds its
-           particles, the others a few dozen values */
-        CHECK(part >= CASES_KINETIC3 ? a[0] == (double)COUETTE_DSMC_OK && na > 10000 : na > 20, "%ld values, the first %g", na, a[0]);
-        for (i = 0; i < na; ++i)
-            if (memcmp(&a[i], &b[i], sizeof a[i]) != 0 && bad++ < 5)
-                printf("   %s [%ld]: %a with the overrides, %a without\n", what[i], i, a[i], b[i]);
-        CHECK(bad == 0, "%ld of %ld values differ from the plain copy's", bad, na);
-    }
+    int k;
+    cases_compare_all(cpp_ref_run, "the overrides' copy", "the plain copy");
     g_group = "checkpoints";
     checkpoint_round_trip();
     g_group = "every macro called";
@@ -115,7 +94,6 @@ int main(void)
         }
         CHECK(o_calls[k] > 0, "%s: %ld calls", o_name[k], o_calls[k]);
     }
-    free(a); free(b); free((void *)what);
     printf("%d passed, %d failed\n", g_pass, g_fail);
     return g_fail != 0;
 }

@@ -7,9 +7,8 @@
 CC=${CC:-cc}
 T=$(mktemp -d "${TMPDIR:-/tmp}/couette-readme.XXXXXX")
 trap 'rm -rf "$T"' EXIT
-pass=0; fail=0
-ok()  { pass=$((pass + 1)); }
-bad() { fail=$((fail + 1)); echo "FAIL [readme] $*"; }
+GROUP=readme
+. tests/check.sh
 
 n=$(grep -c '^```c$' README.md)
 [ "$n" -ge 2 ] && ok || bad "expected the README's two C examples, found $n"
@@ -38,5 +37,4 @@ done
 # the DSMC example was shrunk: its size line must still be the one printed above
 grep -q 'c\.N2 = c\.N1 = 100000; c\.t_transient = 50; c\.t_average = 200;' README.md && ok ||
     bad "the DSMC example's size line changed: update tests/test_readme.sh"
-echo "$pass passed, $fail failed"
-[ "$fail" -eq 0 ]
+finish

@@ -12,10 +12,8 @@ SIMMPI=${SIMMPI:-build/couette-sim-mpi}
 SIMTSAN=${SIMTSAN:-build/couette-sim-tsan}
 T=$(mktemp -d "${TMPDIR:-/tmp}/couette-scale.XXXXXX")
 trap 'rm -rf "$T"' EXIT
-pass=0; fail=0
-ok()  { pass=$((pass + 1)); }
-bad() { fail=$((fail + 1)); echo "FAIL [scale] $*"; }
-check() { if eval "$1"; then ok; else bad "$2"; fi; }
+GROUP=scale
+. tests/check.sh
 # signals on progress: wait_until, cpu_ticks
 . tests/progress.sh
 
@@ -193,5 +191,4 @@ $SIM --sweep "$T/p72" --out "$T/none" --dry-run >"$T/dry" 2>"$T/err"; rc=$?
 check "[ $rc -eq 0 ] && grep -q '^# 72 points' '$T/dry' && [ \$(grep -c 'new\$' '$T/dry') -eq 72 ] && [ ! -e '$T/none' ]" \
       "the 72-point file: exit $rc, $(cat "$T/err"; tail -1 "$T/dry")"
 
-echo "$pass passed, $fail failed"
-[ "$fail" -eq 0 ]
+finish
