@@ -46,7 +46,7 @@ TESTS := $(B)/test_c99 $(B)/test_c11 $(B)/test_sanitize $(B)/test_solver $(B)/te
          $(B)/test_simd $(B)/test_simd_native $(B)/test_simd_avx2 $(B)/test_simd_gnu $(B)/test_cpp11 $(B)/test_cpp11_native $(B)/test_cpp11_clang $(B)/test_cpp17_clang \
          $(B)/test_dsmc $(B)/test_dsmc_c11_quick $(B)/test_dsmc_sanitize_quick \
          $(B)/test_payback $(B)/test_payback_energy $(B)/test_payback_none \
-         $(B)/fuzz_checkpoint $(B)/fuzz_points tests/fuzz_lib.sh tests/cppcheck.sh tests/test_cli.sh tests/test_scale.sh \
+         $(B)/fuzz_checkpoint $(B)/fuzz_points tests/fuzz_lib.sh tests/cppcheck.sh tests/test_cli.sh tests/test_cli_faults.sh tests/test_scale.sh \
          tests/test_overrides.sh tests/test_coefficients.sh tests/test_readme.sh
 
 $(B)/test_c99: tests/test_couette.c $(HDR) $(TESTHDR) | $(B)

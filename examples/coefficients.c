@@ -117,7 +117,7 @@ static void print_gas_tail(const couette_gas *g)
            g->Pxx, g->Pyy, g->Pzz, g->Pxy, g->eta, g->lambda, g->phi);
 }
 
-int main(int argc, char **argv)
+static int coefficients_main(int argc, char **argv)
 {
     static double pts[MAX_POINTS];
     couette_system s = {3, 0.9, -1.0, 1.0, 1.0};
@@ -224,4 +224,16 @@ int main(int argc, char **argv)
         print_gas_tail(gp);
     }
     return failures ? 1 : 0;
+}
+
+/* A table that did not reach its file (a full disk, say) is
+   a failure, said, not exit 0 with the table cut short. */
+int main(int argc, char **argv)
+{
+    int st = coefficients_main(argc, argv);
+    if (fflush(stdout) != 0 || ferror(stdout)) {
+        fprintf(stderr, "coefficients: cannot write the output: %s\n", errno ? strerror(errno) : "write error");
+        if (st == 0) st = 1;
+    }
+    return st;
 }

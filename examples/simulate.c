@@ -761,6 +761,16 @@ static int manifest_decode(const unsigned char *m, size_t n, int min_R, couette_
 /* ---------------------------------------------------------------------------------
    Output files
    --------------------------------------------------------------------------------- */
+/* closes a file written with stdio: 1, or 0 having said why (a full disk shows only
+   here, at the flush, or in the stream's error flag) */
+static int close_written(FILE *f, const char *path, FILE *log)
+{
+    int bad = ferror(f), e = errno;
+    if (fclose(f) != 0) { bad = 1; e = errno; }
+    if (bad) say(log, "cannot write '%s': %s", path, e ? strerror(e) : "write error");
+    return !bad;
+}
+
 static int write_profiles(const char *path, const couette_dsmc_config *c, const double *blocks, int R, int group,
                           FILE *log)
 {
@@ -797,7 +807,7 @@ static int write_profiles(const char *path, const couette_dsmc_config *c, const 
     }
     free(g);
     free(m);
-    return fclose(f) == 0;
+    return close_written(f, path, log);
 }
 
 /* instantaneous profiles straight from the particles, in macro-cells of `group`
@@ -808,7 +818,7 @@ static int write_snapshot(const char *path, const couette_dsmc *sim, int group, 
     int nc = couette_dsmc_cells(sim, group), i, sp, k;
     double *m = calloc((size_t)nc * 2 * 6, sizeof *m), mass[3];
     FILE *f;
-    if (!m) return 0;
+    if (!m) { say(log, "out of memory for the snapshot '%s'", path); return 0; }
     mass[1] = c->mu; mass[2] = 1.0;
     for (sp = 1; sp <= 2; ++sp) {          /* count, sum v_x, v_y, v_z, sum v^2 */
         couette_dsmc_particles p;
@@ -842,7 +852,7 @@ static int write_snapshot(const char *path, const couette_dsmc *sim, int group, 
         fputc('\n', f);
     }
     free(m);
-    return fclose(f) == 0;
+    return close_written(f, path, log);
 }
 
 static void row(FILE *out, const char *q, const couette_dsmc_estimate *e, int have_theory, double theory)
@@ -889,7 +899,11 @@ static int print_summary(FILE *out, FILE *log, const couette_dsmc_config *c, con
     row(out, "p2_spread", &b.p2_spread, 1, 0.0);
     row(out, "p1_spread", &b.p1_spread, 1, 0.0);
     if (bout) *bout = b;
-    return fflush(out) == 0 ? 0 : 1;
+    if (fflush(out) != 0 || ferror(out)) {
+        say(log, "cannot write the summary: %s", errno ? strerror(errno) : "write error");
+        return 1;
+    }
+    return 0;
 }
 
 /* ---------------------------------------------------------------------------------
@@ -1993,6 +2007,15 @@ static int run_sweep(const options *o, int rank, int nranks)
 /* ---------------------------------------------------------------------------------
    main
    --------------------------------------------------------------------------------- */
+/* exit status st, or 1 with a message if standard output did not take all that was
+   written to it (--help, a sweep's lines; a failed summary has said so and exits 1) */
+static int stdout_written(int st)
+{
+    if (fflush(stdout) == 0 && !ferror(stdout)) return st;
+    if (st == 0) fprintf(stderr, "%s: cannot write to standard output: %s\n", g_prog, errno ? strerror(errno) : "write error");
+    return st ? st : 1;
+}
+
 int couette_sim_main(int argc, char **argv);
 int couette_sim_main(int argc, char **argv)
 {
@@ -2036,6 +2059,7 @@ int couette_sim_main(int argc, char **argv)
             if (st) fprintf(stderr, "couette-sim: %s\n", msg);
             else usage(stdout);
         }
+        st = stdout_written(st);
 #ifdef COUETTE_SIM_MPI
         MPI_Finalize();
 #endif
@@ -2049,7 +2073,7 @@ int couette_sim_main(int argc, char **argv)
     sigaction(SIGTERM, &sa, 0);
     if (o.sweep) st = run_sweep(&o, rank, nranks);
     else st = run_system(&o, rank, nranks, stderr, stdout, 0, 0);
-    fflush(stdout);
+    st = stdout_written(st);
 #ifdef COUETTE_SIM_MPI
     MPI_Finalize();
 #endif

@@ -3,7 +3,7 @@
 # two programs (examples/simulate.c, coefficients.c) by the command-line tests, with
 # gcov (which comes with gcc): builds them with --coverage in a temporary folder, runs
 # them (the DSMC physics and the solver in their quick sizes; test_cli.sh,
-# test_coefficients.sh and test_scale.sh, without its ThreadSanitizer part, on coverage
+# test_cli_faults.sh, test_coefficients.sh and test_scale.sh, without its ThreadSanitizer part, on coverage
 # builds of couette-sim, its MPI build where mpicc is found, and coefficients), and
 # prints for each file the lines run and the source of every line no program ran. A tool for finding untested paths (make
 # coverage), not a test: it asserts nothing. Needs gcc and gcov (GCOV=gcov-12, ...).
@@ -52,6 +52,8 @@ run ./fuzz_points
 run ./simd
 (cd "$root" && SIM="$T/couette-sim" FUZZ="$T/fuzz_checkpoint" sh tests/test_cli.sh) >"$T/cli.log" 2>&1 ||
     { echo "coverage: tests/test_cli.sh failed:" >&2; tail -5 "$T/cli.log" >&2; exit 1; }
+(cd "$root" && SIM="$T/couette-sim" CO="$T/coefficients" sh tests/test_cli_faults.sh) >"$T/faults.log" 2>&1 ||
+    { echo "coverage: tests/test_cli_faults.sh failed:" >&2; tail -5 "$T/faults.log" >&2; exit 1; }
 (cd "$root" && CO="$T/coefficients" sh tests/test_coefficients.sh) >"$T/coef.log" 2>&1 ||
     { echo "coverage: tests/test_coefficients.sh failed:" >&2; tail -5 "$T/coef.log" >&2; exit 1; }
 # replicas, threads, MPI ranks and sweeps (without the MPI build, its tests fail: their

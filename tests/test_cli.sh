@@ -69,12 +69,18 @@ $SIM --resume "$T/ck" --quiet >"$T/b.tsv" 2>"$T/b.err"; rc=$?
 check "[ $rc -eq 0 ] && cmp -s '$T/ai.tsv' '$T/b.tsv'" "resumed after SIGINT differs: $(diff "$T/ai.tsv" "$T/b.tsv" | head -5)"
 
 SMALL_CK="--N2 2000 --N1 2000 --t-transient 0.3 --t-average 0.6 --batches 2 --quiet"
-# killed without warning: resume from the last periodic checkpoint
-$SIM $IRUN --checkpoint "$T/ck2" --checkpoint-every 0.3 >/dev/null 2>"$T/k.err" &
+# killed without warning: resume from the last periodic checkpoint. Checkpoints go
+# out at every chunk of ~2e7 particle-steps (500 steps here, t = 1.5 of 44), so the
+# last one before the kill at >= 30 % is past t = 6.6 (15 %): the resumed run's
+# first progress line says so (resuming from the checkpoint written before the first
+# step would give t = 1.5 there, and the same summary: that had passed unnoticed)
+$SIM $IRUN --checkpoint "$T/ck2" --checkpoint-every 0.001 >/dev/null 2>"$T/k.err" &
 signal_when KILL $! "reached '$T/k.err' 30 && [ -s '$T/ck2' ]" 2>/dev/null
 if [ -s "$T/ck2" ]; then
-    $SIM --resume "$T/ck2" --quiet >"$T/c.tsv" 2>"$T/c.err"; rc=$?
+    $SIM --resume "$T/ck2" >"$T/c.tsv" 2>"$T/c.err"; rc=$?
+    t0=$(awk '{ for (i = 1; i + 2 <= NF; ++i) if ($i == "t" && $(i + 1) == "=") { print $(i + 2); exit } }' "$T/c.err")
     check "[ $rc -eq 0 ] && cmp -s '$T/ai.tsv' '$T/c.tsv'" "resumed after SIGKILL differs"
+    check "awk -v t='$t0' 'BEGIN { exit !(t + 0 > 6.6) }'" "resumed after SIGKILL from t = '$t0', not from a periodic checkpoint past t = 6.6"
 else
     bad "no periodic checkpoint was written before SIGKILL"
 fi

@@ -1,0 +1,134 @@
+#!/bin/sh
+# build/couette-sim and build/coefficients where the system fails them: a full disk
+# (/dev/full) under the summary, the profiles, a snapshot, --help and a sweep's
+# report; too little memory (ulimit -v); checkpoints that cannot be written or
+# replaced; the same checkpoint named two ways; a set of replicas and a sweep
+# interrupted; a sweep's --out under a file; the progress bar on a terminal (script).
+# Each must end with a message on stderr and a nonzero status, or, where nothing
+# failed, do what it says. Run from the repository root after make test's build.
+# Closes with "N passed, N failed".
+SIM=${SIM:-build/couette-sim}
+CO=${CO:-build/coefficients}
+T=$(mktemp -d "${TMPDIR:-/tmp}/couette-faults.XXXXXX")
+trap 'rm -rf "$T"' EXIT
+GROUP=cli-faults
+. tests/check.sh
+. tests/progress.sh
+SMALL="--N2 2000 --N1 2000 --t-transient 0.3 --t-average 0.6 --batches 2 --quiet"
+
+# ---- a full disk: exit 1 and the reason, never exit 0 with the output lost ----
+if [ -c /dev/full ]; then
+    $SIM $SMALL >/dev/full 2>"$T/err"; rc=$?
+    check "[ $rc -eq 1 ] && grep -q 'cannot write the summary: No space left on device' '$T/err' && [ \$(wc -l < '$T/err') -eq 1 ]" \
+          "summary to a full disk: exit $rc, $(cat "$T/err")"
+    $SIM $SMALL --profiles /dev/full >"$T/out" 2>"$T/err"; rc=$?
+    check "[ $rc -eq 1 ] && grep -q \"cannot write '/dev/full': No space left on device\" '$T/err'" \
+          "--profiles on a full disk: exit $rc, $(cat "$T/err")"
+    $SIM $SMALL --snapshot 0.5:/dev/full >"$T/out" 2>"$T/err"; rc=$?
+    check "[ $rc -eq 1 ] && grep -q \"cannot write '/dev/full': No space left on device\" '$T/err'" \
+          "--snapshot on a full disk: exit $rc, $(cat "$T/err")"
+    $SIM --help >/dev/full 2>"$T/err"; rc=$?
+    check "[ $rc -eq 1 ] && grep -q 'cannot write to standard output' '$T/err'" "couette-sim --help to a full disk: exit $rc, $(cat "$T/err")"
+    printf -- '%s --name p\n' "$SMALL" >"$T/pts"
+    $SIM --sweep "$T/pts" --out "$T/fsw" --threads 1 >/dev/full 2>"$T/err"; rc=$?
+    check "[ $rc -eq 1 ] && grep -q 'cannot write to standard output' '$T/err' && [ -s '$T/fsw/p.tsv' ]" \
+          "a sweep's report to a full disk: exit $rc, $(cat "$T/err")"
+    $CO >/dev/full 2>"$T/err"; rc=$?
+    check "[ $rc -eq 1 ] && grep -q 'coefficients: cannot write the output: No space left on device' '$T/err'" \
+          "coefficients' table to a full disk: exit $rc, $(cat "$T/err")"
+    $CO --help >/dev/full 2>"$T/err"; rc=$?
+    check "[ $rc -eq 1 ] && grep -q 'cannot write the output' '$T/err'" "coefficients --help to a full disk: exit $rc, $(cat "$T/err")"
+else
+    bad "no /dev/full on this system: the full-disk checks cannot run"
+fi
+# and the same programs to a working file: exit 0 (the checks above are not a status
+# that is always 1)
+$SIM $SMALL >"$T/ok.tsv" 2>"$T/err"; rc=$?
+check "[ $rc -eq 0 ] && [ -s '$T/ok.tsv' ] && [ ! -s '$T/err' ]" "the same run to a file: exit $rc, $(cat "$T/err")"
+$CO >"$T/ok.tsv" 2>"$T/err"; rc=$?
+check "[ $rc -eq 0 ] && [ \$(wc -l < '$T/ok.tsv') -eq 51 ]" "coefficients to a file: exit $rc"
+
+# ---- too little memory: the state (~36 bytes a particle) cannot be had ----
+(ulimit -v 400000 && exec $SIM --N2 20000000 --N1 1000 --t-average 1 --quiet) >"$T/out" 2>"$T/err"; rc=$?
+check "[ $rc -eq 1 ] && [ ! -s '$T/out' ] && grep -q 'out of memory ([0-9]* bytes)' '$T/err'" \
+      "20 million particles in 400 MB: exit $rc, $(head -c 300 "$T/err")"
+(ulimit -v 400000 && exec $SIM --N2 20000000 --N1 1000 --t-average 1 --quiet --replicas 3 --threads 2) >"$T/out" 2>"$T/err"; rc=$?
+check "[ $rc -eq 1 ] && [ ! -s '$T/out' ] && grep -q 'out of memory' '$T/err'" \
+      "three replicas of 20 million in 400 MB: exit $rc, $(head -c 300 "$T/err")"
+
+# ---- checkpoints: one file named two ways; unwritable; a manifest not replaceable ----
+$SIM $SMALL --checkpoint "$T/h.ckpt" >"$T/h.tsv" 2>"$T/err"; rc=$?
+check "[ $rc -eq 0 ] && [ -s '$T/h.ckpt' ]" "a finished run's checkpoint: exit $rc, $(cat "$T/err")"
+ino=$(ls -i "$T/h.ckpt" | awk '{ print $1 }')
+# resuming a finished run with --checkpoint naming its own file: not rewritten (a
+# rewrite is a rename, a new inode), the same summary
+$SIM --resume "$T/h.ckpt" --checkpoint "$T/./h.ckpt" --quiet >"$T/out" 2>"$T/err"; rc=$?
+check "[ $rc -eq 0 ] && cmp -s '$T/h.tsv' '$T/out' && [ \"\$(ls -i '$T/h.ckpt' | awk '{ print \$1 }')\" = '$ino' ]" \
+      "--checkpoint DIR/./FILE = --resume FILE: exit $rc, inode $ino -> $(ls -i "$T/h.ckpt"), $(cat "$T/err")"
+# and naming another file: written there, the same bytes
+$SIM --resume "$T/h.ckpt" --checkpoint "$T/h2.ckpt" --quiet >"$T/out" 2>"$T/err"; rc=$?
+check "[ $rc -eq 0 ] && cmp -s '$T/h.tsv' '$T/out' && cmp -s '$T/h.ckpt' '$T/h2.ckpt'" \
+      "a finished run copied to another --checkpoint: exit $rc, $(cat "$T/err")"
+# where it cannot be written: exit 2, nothing run
+$SIM --resume "$T/h.ckpt" --checkpoint "$T/nodir/x.ckpt" --quiet >"$T/out" 2>"$T/err"; rc=$?
+check "[ $rc -eq 2 ] && [ ! -s '$T/out' ] && grep -q 'not writable; nothing run' '$T/err'" \
+      "a finished run to an unwritable --checkpoint: exit $rc, $(cat "$T/err")"
+# a replica set's manifest over a directory that cannot be removed: exit 2, nothing run
+mkdir -p "$T/busy.ckpt" && : >"$T/busy.ckpt/keep"
+$SIM $SMALL --replicas 2 --threads 1 --checkpoint "$T/busy.ckpt" >"$T/out" 2>"$T/err"; rc=$?
+check "[ $rc -eq 2 ] && [ ! -s '$T/out' ] && grep -q \"cannot replace '$T/busy.ckpt'\" '$T/err' && grep -q 'nothing run' '$T/err' \
+       && [ -e '$T/busy.ckpt/keep' ]" "a manifest over a non-empty directory: exit $rc, $(cat "$T/err")"
+
+# ---- periodic checkpoints of a run that ends normally (several chunks, each saved) ----
+$SIM --N2 20000 --N1 20000 --t-transient 0.5 --t-average 4 --batches 2 --quiet --checkpoint "$T/p.ckpt" \
+     --checkpoint-every 0.001 >"$T/p.tsv" 2>"$T/err"; rc=$?
+$SIM --N2 20000 --N1 20000 --t-transient 0.5 --t-average 4 --batches 2 --quiet >"$T/p0.tsv" 2>&1
+check "[ $rc -eq 0 ] && [ -s '$T/p.ckpt' ] && [ ! -e '$T/p.ckpt.tmp' ] && cmp -s '$T/p.tsv' '$T/p0.tsv'" \
+      "checkpoints every chunk change nothing: exit $rc, $(cat "$T/err")"
+
+# ---- a replica set interrupted without --checkpoint: exit 130, said what is lost ----
+IRUN="--N2 20000 --N1 20000 --t-transient 4 --t-average 40 --batches 4 --seed 11"
+$SIM $IRUN --replicas 2 --threads 1 >"$T/out" 2>"$T/r.err" &
+signal_when INT $! "reached '$T/r.err' 10"
+check "[ $rc -eq 130 ] && [ ! -s '$T/out' ] && grep -q 'interrupted with 0 of 2 replicas finished (no --checkpoint given, the others are lost)' '$T/r.err'" \
+      "replicas interrupted without --checkpoint: exit $rc, $(tail -c 300 "$T/r.err")"
+
+# ---- a sweep interrupted: the point says so, exit 130; rerun, it finishes ----
+printf -- '%s --name long\n' "$IRUN" >"$T/ipts"
+$SIM --sweep "$T/ipts" --out "$T/isw" --threads 1 >"$T/i.out" 2>"$T/i.err" &
+signal_when INT $! "reached '$T/isw/long.log' 10"
+check "[ $rc -eq 130 ] && grep -q '^point long interrupted (line 1, rank 0): rerun the sweep to continue it' '$T/i.out' \
+       && [ -s '$T/isw/long.ckpt' ] && [ ! -e '$T/isw/long.tsv' ]" "an interrupted sweep: exit $rc, $(cat "$T/i.out" "$T/i.err" | tail -3)"
+$SIM --sweep "$T/ipts" --out "$T/isw" --threads 1 >"$T/i.out" 2>"$T/i.err"; rc=$?
+$SIM $IRUN --quiet >"$T/long0.tsv" 2>/dev/null
+check "[ $rc -eq 0 ] && grep -q '^point long done' '$T/i.out' && cmp -s '$T/isw/long.tsv' '$T/long0.tsv' && [ ! -e '$T/isw/long.ckpt' ]" \
+      "the interrupted sweep rerun (its summary the uninterrupted run's): exit $rc, $(tail -2 "$T/i.out")"
+
+# ---- sweeps: a run flag refused; a gas-only point reports '-'; --out under a file ----
+$SIM --sweep "$T/pts" --out "$T/fsw2" --N2 1000 >"$T/out" 2>"$T/err"; rc=$?
+check "[ $rc -eq 2 ] && grep -q -- '--sweep takes only --out, --threads' '$T/err' && [ ! -e '$T/fsw2' ]" \
+      "--sweep with a system flag: exit $rc, $(cat "$T/err")"
+printf -- '%s --N1 0 --name gas\n' "$SMALL" >"$T/gpts"
+$SIM --sweep "$T/gpts" --out "$T/gsw" --threads 1 >"$T/out" 2>"$T/err"; rc=$?
+check "[ $rc -eq 0 ] && grep -q '^point gas done .*: a = [0-9.e+-]* +- [0-9.e+-]*, chi = -, eta1 = -$' '$T/out'" \
+      "a gas-only sweep point: exit $rc, $(cat "$T/out" "$T/err")"
+: >"$T/afile"
+for d in "$T/afile/sub" "$T/afile"; do
+    $SIM --sweep "$T/pts" --out "$d" >"$T/out" 2>"$T/err"; rc=$?
+    check "[ $rc -eq 2 ] && grep -q \"cannot create '$d': Not a directory\" '$T/err'" "--out '$d' (a file on the way): exit $rc, $(cat "$T/err")"
+done
+
+# ---- on a terminal: the progress bar, one line redrawn (script gives a terminal) ----
+if command -v script >/dev/null 2>&1; then
+    script -qec "$SIM --N2 20000 --N1 20000 --t-transient 0.5 --t-average 10 --batches 2 >/dev/null" "$T/tty.log" >/dev/null 2>&1; rc=$?
+    check "[ $rc -eq 0 ] && grep -q '  \[=*> *\]  *[0-9]\{1,2\}%  t = [0-9.]* / 10.5  ETA ' '$T/tty.log' \
+           && grep -q '  \[=\{30\}\] 100%  t = 10.5 / 10.5  ETA 0:00' '$T/tty.log'" \
+          "the progress bar on a terminal: exit $rc, $(tr '\r' '\n' < "$T/tty.log" | tail -3)"
+    script -qec "$SIM --N2 20000 --N1 20000 --t-transient 0.5 --t-average 2 --batches 2 --replicas 2 --threads 2 >/dev/null" "$T/tty.log" >/dev/null 2>&1; rc=$?
+    check "[ $rc -eq 0 ] && grep -q '100%  2/2 replicas done  ETA' '$T/tty.log'" \
+          "the replicas' progress bar on a terminal: exit $rc, $(tr '\r' '\n' < "$T/tty.log" | tail -2)"
+else
+    bad "no script(1) here (util-linux): the terminal's progress bar cannot be checked"
+fi
+
+finish
