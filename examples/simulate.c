@@ -332,6 +332,12 @@ static void *read_file(const char *path, size_t *size)
     return buf;
 }
 
+/* why read_file failed, for a message (its ESPIPE is "Illegal seek" in strerror) */
+static const char *read_why(int e)
+{
+    return e == ESPIPE ? "not a regular file (a fifo or a device)" : strerror(e);
+}
+
 static int config_equal(const couette_dsmc_config *a, const couette_dsmc_config *b)
 {
     return a->d == b->d && a->model == b->model && a->boundary == b->boundary && a->alpha22 == b->alpha22 &&
@@ -1087,7 +1093,7 @@ static int set_validate(set *s)
         if (!path) { st = 1; break; }
         buf = read_file(path, &n);
         if (!buf) {
-            if (!(s->R > 1 && errno == ENOENT)) { say(s->log, "cannot read '%s': %s", path, strerror(errno)); st = 1; }
+            if (!(s->R > 1 && errno == ENOENT)) { say(s->log, "cannot read '%s': %s", path, read_why(errno)); st = 1; }
             free(path);
             continue;
         }
@@ -1158,7 +1164,7 @@ static void run_replica(set *s, int i, void *mem)
         size_t n = 0;
         void *buf = path ? read_file(path, &n) : 0;
         int st;
-        if (!buf) say(s->log, "cannot read '%s': %s", path ? path : s->resume, strerror(errno));
+        if (!buf) say(s->log, "cannot read '%s': %s", path ? path : s->resume, read_why(errno));
         st = !buf || load_replica(s, i, path, buf, n, mem, &sim);
         free(buf);
         free(path);
@@ -1534,7 +1540,7 @@ static int resolve(const options *o, couette_dsmc_config *c, int *R, FILE *log, 
     char msg[256];
     if (!o->resume) { *c = o->c; *R = o->replicas; return 0; }
     buf = read_file(o->resume, &n);
-    if (!buf) { say(log, "cannot read '%s': %s", o->resume, strerror(errno)); return 1; }
+    if (!buf) { say(log, "cannot read '%s': %s", o->resume, read_why(errno)); return 1; }
     if (n >= 8 && !memcmp(buf, MANIFEST_MAGIC, 8)) {
         if (manifest_decode((const unsigned char *)buf, n, 2, c, R, msg, sizeof msg)) {
             say(log, "'%s' is not a usable replica manifest: %s", o->resume, msg);
@@ -1963,7 +1969,7 @@ static int run_sweep(const options *o, int rank, int nranks)
     sweep sw;
     if (rank == 0) {
         text = read_file(o->sweep, &n);
-        if (!text) { say(stderr, "cannot read '%s': %s", o->sweep, strerror(errno)); st = 2; }
+        if (!text) { say(stderr, "cannot read '%s': %s", o->sweep, read_why(errno)); st = 2; }
         else if (n > (size_t)POINTS_FILE_MAX) { say(stderr, "'%s' is larger than %ld bytes", o->sweep, POINTS_FILE_MAX); st = 2; }
     }
     if ((st = bcast_int(st, nranks)) != 0) { free(text); return st; }

@@ -104,7 +104,7 @@ check "[ $rc -eq 1 ] && grep -q 'Is a directory' '$T/err'" "--resume DIR: exit $
 $SIM --sweep "$T" --out "$T/dsw" >"$T/out" 2>"$T/err"; rc=$?
 check "[ $rc -eq 2 ] && grep -q 'Is a directory' '$T/err'" "--sweep DIR: exit $rc, $(cat "$T/err")"
 $SIM --resume /dev/null >"$T/out" 2>"$T/err"; rc=$?
-check "[ $rc -eq 1 ] && grep -q 'cannot read' '$T/err'" "--resume /dev/null: exit $rc, $(cat "$T/err")"
+check "[ $rc -eq 1 ] && grep -q \"cannot read '/dev/null': not a regular file (a fifo or a device)\" '$T/err'" "--resume /dev/null: exit $rc, $(cat "$T/err")"
 
 # a hostile checkpoint (checksum right, one particle at y = 1e6): the reason, exit 1
 SMALL="--N2 2000 --N1 2000 --t-transient 0.3 --t-average 0.6 --batches 2 --quiet"
