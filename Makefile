@@ -33,6 +33,10 @@ $(B)/coefficients: examples/coefficients.c $(HDR) | $(B)
 $(B)/couette-sim: examples/simulate.c $(HDR) $(DHDR) | $(B)
 	$(CC) $(CFLAGS) $(NATIVE) -std=c99 $(WARN) -pthread -o $@ $< $(LDLIBS)
 
+# couette-sim's replica-set manifest: each refusal's reason (built under ASan and UBSan)
+$(B)/test_manifest: tests/test_manifest.c tests/check.h examples/simulate.c $(HDR) $(DHDR) | $(B)
+	$(CC) $(SAN) -std=c99 $(WARN) -pthread -o $@ $< $(LDLIBS)
+
 # the same program over MPI ranks (replicas and sweeps; Open MPI or MPICH)
 mpi: $(B)/couette-sim-mpi
 $(B)/couette-sim-mpi: examples/simulate.c $(HDR) $(DHDR) | $(B)
@@ -46,7 +50,7 @@ TESTS := $(B)/test_c99 $(B)/test_c11 $(B)/test_sanitize $(B)/test_solver $(B)/te
          $(B)/test_simd $(B)/test_simd_native $(B)/test_simd_avx2 $(B)/test_simd_gnu $(B)/test_cpp11 $(B)/test_cpp11_native $(B)/test_cpp11_clang $(B)/test_cpp17_clang \
          $(B)/test_dsmc $(B)/test_dsmc_c11_quick $(B)/test_dsmc_sanitize_quick \
          $(B)/test_payback $(B)/test_payback_energy $(B)/test_payback_none \
-         $(B)/fuzz_checkpoint $(B)/fuzz_points tests/fuzz_lib.sh tests/cppcheck.sh tests/test_cli.sh tests/test_cli_faults.sh tests/test_scale.sh \
+         $(B)/fuzz_checkpoint $(B)/fuzz_points $(B)/test_manifest tests/fuzz_lib.sh tests/cppcheck.sh tests/test_cli.sh tests/test_cli_faults.sh tests/test_scale.sh \
          tests/test_overrides.sh tests/test_coefficients.sh tests/test_readme.sh
 
 $(B)/test_c99: tests/test_couette.c $(HDR) $(TESTHDR) | $(B)

@@ -34,6 +34,7 @@ cov test_dsmc_sse2 "$root/tests/test_dsmc.c"
 for v in 0 2 3; do cov "payback$v" -DCOUETTE_DSMC_PAYBACK=$v "$root/tests/test_payback.c"; done
 cov fuzz_checkpoint "$root/tests/fuzz_checkpoint.c"
 cov fuzz_points -pthread "$root/tests/fuzz_points.c"
+cov test_manifest -pthread "$root/tests/test_manifest.c"
 cov simd $NATIVE "$root/tests/simd_a.c" "$root/tests/simd_b.c"
 cov couette-sim $NATIVE -pthread "$root/examples/simulate.c"
 cov coefficients "$root/examples/coefficients.c"
@@ -49,6 +50,7 @@ run ./test_dsmc_sse2 quick
 for v in 0 2 3; do run "./payback$v"; done
 run ./fuzz_checkpoint
 run ./fuzz_points
+run ./test_manifest
 run ./simd
 (cd "$root" && SIM="$T/couette-sim" FUZZ="$T/fuzz_checkpoint" sh tests/test_cli.sh) >"$T/cli.log" 2>&1 ||
     { echo "coverage: tests/test_cli.sh failed:" >&2; tail -5 "$T/cli.log" >&2; exit 1; }
