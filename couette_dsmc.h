@@ -222,7 +222,8 @@ COUETTE_DSMC_DEF int couette_dsmc_instant(const couette_dsmc *sim, int species, 
    err_ok = 0: the error bar is not to be trusted: a single run with fewer than 16
    finished batches or whose batches are correlated on the scale of the run (the error
    given is then a lower bound: run longer or use replicas), or a quantity without an
-   error estimate (the spreads: err = 0). Status: EINVAL for a NULL argument, a
+   error estimate (err = 0: the spreads, and a single run with fewer than 4 finished
+   batches, which leaves no block level to the jackknife). Status: EINVAL for a NULL argument, a
    bulk_fraction outside (0, 1] or a bulk of fewer than 5 layers (the degree-4 fits);
    ESTATE before the first batch has finished. */
 typedef struct { double value, err; int ok, err_ok; } couette_dsmc_estimate;

@@ -86,7 +86,8 @@ static void usage(FILE *f)
         "  --dt X               time step [0.003]\n"
         "  --t-transient T      time before averaging [50]\n"
         "  --t-average T        averaging time [200]\n"
-        "  --batches B          batches for the error bars, 2..64 [64]\n"
+        "  --batches B          batches for the error bars, 2..64 [64] (a single run's\n"
+        "                       error needs >= 4, its err_ok >= 16; replicas' come from them)\n"
         "  --sample-every K     steps between samples [10]\n"
         "  --seed S             seed of the generator [1]\n"
         "  --start-sheared      start from u_x = U y/L instead of rest (reaches the steady\n"
@@ -142,7 +143,8 @@ static void usage(FILE *f)
         "Prints on stdout a TSV summary: quantity, dsmc, stderr (a jackknife: over the\n"
         "replicas, or over blocks of batches of a single run), theory (always the kinetic\n"
         "model's, also in the boltzmann mode), err_ok (1: the error bar can be trusted,\n"
-        "0: it is a lower bound; '-' where the quantity is undefined). A sweep prints one\n"
+        "0: it is a lower bound, stderr 0 where there is no estimate: the spreads, a single\n"
+        "run of < 4 batches; '-' where the quantity is undefined). A sweep prints one\n"
         "line per point.\n"
         "Exit status: 0 ok, 1 runtime failure, 2 bad usage, 130 interrupted.\n",
 #ifdef COUETTE_SIM_MPI
@@ -565,6 +567,13 @@ static int options_finish(options *o, int from, char *msg, size_t len)
     if (couette_dsmc_config_check(&o->c, cm, sizeof cm) != COUETTE_DSMC_OK) return failf(msg, len, "%s", cm);
     if (o->c.batches < 2) return failf(msg, len, "--batches must be >= 2 for error bars");
     if (!(o->c.t_average > 0)) return failf(msg, len, "--t-average must be > 0");
+    {   /* every batch gets a sample iff a batch's steps (as the library counts them) are
+           at least sample_every; else the run would end with "measurement failed" */
+        const double sb = floor(o->c.t_average / o->c.dt / o->c.batches + 0.5);
+        if (sb < o->c.sample_every)
+            return failf(msg, len, "--t-average %g gives %.0f steps a batch (dt %g, %d batches), fewer than --sample-every %d: "
+                         "the batches would get no samples", o->c.t_average, sb, o->c.dt, o->c.batches, o->c.sample_every);
+    }
     return 0;
 }
 

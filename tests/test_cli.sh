@@ -19,6 +19,17 @@ for args in "--bogus 1" "--N2 0" "--N1 -1" "--L -1" "--L 0" "--L nan" "--dt 1" "
     $SIM $args >"$T/out" 2>"$T/err"; rc=$?
     check "[ $rc -eq 2 ] && [ -s '$T/err' ] && [ ! -s '$T/out' ]" "'$args': exit $rc, stderr '$(head -c 80 "$T/err")'"
 done
+# batches without samples are refused before the run (they had run to the end and
+# failed there, "measurement failed"): 0.054 / 0.003 / 2 = 9 steps a batch < 10
+# (--sample-every), 0.06 gives 10: one sample each, run
+$SIM --N2 2000 --N1 0 --t-transient 0 --t-average 0.054 --batches 2 >"$T/out" 2>"$T/err"; rc=$?
+check "[ $rc -eq 2 ] && [ ! -s '$T/out' ] && grep -q 'gives 9 steps a batch (dt 0.003, 2 batches), fewer than --sample-every 10' '$T/err'" \
+      "a batch of 9 steps: exit $rc, $(cat "$T/err")"
+$SIM --N2 2000 --N1 0 --t-transient 0 --t-average 0.06 --batches 2 --quiet >"$T/out" 2>"$T/err"; rc=$?
+check "[ $rc -eq 0 ] && grep -q '^eta	' '$T/out'" "a batch of 10 steps: exit $rc, $(cat "$T/err")"
+printf -- '--N2 2000 --N1 0 --t-average 0.01 --name short\n' >"$T/spts"
+$SIM --sweep "$T/spts" --out "$T/ssw" --dry-run >"$T/out" 2>"$T/err"; rc=$?
+check "[ $rc -eq 2 ] && grep -q 'spts:1: --t-average 0.01 gives 0 steps a batch .*fewer than --sample-every' '$T/err'" "a points line whose batches get no samples: exit $rc, $(cat "$T/err")"
 $SIM --help >"$T/out" 2>&1; rc=$?
 check "[ $rc -eq 0 ] && grep -q -- '--checkpoint-every' '$T/out' && grep -q -- '--resume' '$T/out'" "--help"
 

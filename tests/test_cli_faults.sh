@@ -49,10 +49,10 @@ $CO >"$T/ok.tsv" 2>"$T/err"; rc=$?
 check "[ $rc -eq 0 ] && [ \$(wc -l < '$T/ok.tsv') -eq 51 ]" "coefficients to a file: exit $rc"
 
 # ---- too little memory: the state (~36 bytes a particle) cannot be had ----
-(ulimit -v 400000 && exec $SIM --N2 20000000 --N1 1000 --t-average 1 --quiet) >"$T/out" 2>"$T/err"; rc=$?
+(ulimit -v 400000 && exec $SIM --N2 20000000 --N1 1000 --t-average 1 --batches 4 --quiet) >"$T/out" 2>"$T/err"; rc=$?
 check "[ $rc -eq 1 ] && [ ! -s '$T/out' ] && grep -q 'out of memory ([0-9]* bytes)' '$T/err'" \
       "20 million particles in 400 MB: exit $rc, $(head -c 300 "$T/err")"
-(ulimit -v 400000 && exec $SIM --N2 20000000 --N1 1000 --t-average 1 --quiet --replicas 3 --threads 2) >"$T/out" 2>"$T/err"; rc=$?
+(ulimit -v 400000 && exec $SIM --N2 20000000 --N1 1000 --t-average 1 --batches 4 --quiet --replicas 3 --threads 2) >"$T/out" 2>"$T/err"; rc=$?
 check "[ $rc -eq 1 ] && [ ! -s '$T/out' ] && grep -q 'out of memory' '$T/err'" \
       "three replicas of 20 million in 400 MB: exit $rc, $(head -c 300 "$T/err")"
 
