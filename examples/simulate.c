@@ -1575,6 +1575,49 @@ static int resolve(const options *o, couette_dsmc_config *c, int *R, FILE *log, 
     return 0;
 }
 
+/* whether FILE can be written: an existing one that is not a directory and may be
+   written (a device such as /dev/stdout included), or a new one in a writable
+   directory. 1, or 0 with errno. Asked before a run, so that a mistyped --profiles or
+   --snapshot path is told at once, not after the run (a full disk still shows only
+   when the file is written). */
+static int writable_path(const char *path)
+{
+    struct stat st;
+    char *dir;
+    const char *slash = strrchr(path, '/');
+    int ok;
+    if (stat(path, &st) == 0) {
+        if (S_ISDIR(st.st_mode)) { errno = EISDIR; return 0; }
+        return access(path, W_OK) == 0;
+    }
+    if (errno != ENOENT) return 0;
+    if (!slash) return access(".", W_OK | X_OK) == 0;
+    if (slash == path) return access("/", W_OK | X_OK) == 0;
+    if (!(dir = malloc((size_t)(slash - path) + 1))) return 0;
+    memcpy(dir, path, (size_t)(slash - path));
+    dir[slash - path] = '\0';
+    ok = access(dir, W_OK | X_OK) == 0;     /* (a file there: stat(path) said ENOTDIR) */
+    free(dir);
+    return ok;
+}
+
+/* the output files of a run (profiles, snapshots): 0, or 2 having said which cannot
+   be written */
+static int outputs_writable(const options *o, FILE *log)
+{
+    int i;
+    if (o->profiles && !writable_path(o->profiles)) {
+        say(log, "--profiles '%s' cannot be written: %s; nothing run", o->profiles, strerror(errno));
+        return 2;
+    }
+    for (i = 0; i < o->nsnap; ++i)
+        if (!writable_path(o->snap[i].path)) {
+            say(log, "--snapshot '%s' cannot be written: %s; nothing run", o->snap[i].path, strerror(errno));
+            return 2;
+        }
+    return 0;
+}
+
 /* Every rank calls this with the same options (nranks > 1: the MPI replicas mode);
    rank 0 prints the summary to out, messages go to log. Returns the exit status. */
 static int run_system(const options *o, int rank, int nranks, FILE *log, FILE *out, const couette_dsmc_config *want,
@@ -1585,6 +1628,7 @@ static int run_system(const options *o, int rank, int nranks, FILE *log, FILE *o
     int st = 0, R = 1;
     memset(&c, 0, sizeof c);      /* ranks > 0 fill it from rank 0's (gcc cannot see that) */
     if (rank == 0) st = resolve(o, &c, &R, log, want);
+    if (rank == 0 && !st) st = outputs_writable(o, log);
     if ((st = bcast_int(st, nranks)) != 0) return st;
 #ifdef COUETTE_SIM_MPI
     if (nranks > 1) {             /* rank 0's configuration to everyone */
@@ -1623,9 +1667,9 @@ static int run_system(const options *o, int rank, int nranks, FILE *log, FILE *o
             }
         }
     }
-    if (!st && rank == 0) {
+    if (!st && rank == 0) {    /* the summary first: profiles that cannot be written do not lose it */
+        st = print_summary(out, log, &s.c, s.blocks, R, o->bulk, bout);
         if (o->profiles && !write_profiles(o->profiles, &s.c, s.blocks, R, (int)o->macro, log)) st = 1;
-        else st = print_summary(out, log, &s.c, s.blocks, R, o->bulk, bout);
     }
     set_free(&s);
     return st;

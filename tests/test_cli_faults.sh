@@ -1,7 +1,8 @@
 #!/bin/sh
 # build/couette-sim and build/coefficients where the system fails them: a full disk
 # (/dev/full) under the summary, the profiles, a snapshot, --help and a sweep's
-# report; too little memory (ulimit -v); checkpoints that cannot be written or
+# report; --profiles and --snapshot paths that cannot be written (told before the
+# run); too little memory (ulimit -v); checkpoints that cannot be written or
 # replaced; the same checkpoint named two ways; a set of replicas and a sweep
 # interrupted; a sweep's --out under a file; the progress bar on a terminal (script).
 # Each must end with a message on stderr and a nonzero status, or, where nothing
@@ -14,6 +15,7 @@ trap 'rm -rf "$T"' EXIT
 GROUP=cli-faults
 . tests/check.sh
 . tests/progress.sh
+ABS_SIM=$(cd "$(dirname "$SIM")" && pwd)/$(basename "$SIM")
 SMALL="--N2 2000 --N1 2000 --t-transient 0.3 --t-average 0.6 --batches 2 --quiet"
 
 # ---- a full disk: exit 1 and the reason, never exit 0 with the output lost ----
@@ -22,8 +24,8 @@ if [ -c /dev/full ]; then
     check "[ $rc -eq 1 ] && grep -q 'cannot write the summary: No space left on device' '$T/err' && [ \$(wc -l < '$T/err') -eq 1 ]" \
           "summary to a full disk: exit $rc, $(cat "$T/err")"
     $SIM $SMALL --profiles /dev/full >"$T/out" 2>"$T/err"; rc=$?
-    check "[ $rc -eq 1 ] && grep -q \"cannot write '/dev/full': No space left on device\" '$T/err'" \
-          "--profiles on a full disk: exit $rc, $(cat "$T/err")"
+    check "[ $rc -eq 1 ] && grep -q \"cannot write '/dev/full': No space left on device\" '$T/err' && grep -q '^eta	' '$T/out'" \
+          "--profiles on a full disk (exit 1, the summary printed all the same): exit $rc, $(cat "$T/err")"
     $SIM $SMALL --snapshot 0.5:/dev/full >"$T/out" 2>"$T/err"; rc=$?
     check "[ $rc -eq 1 ] && grep -q \"cannot write '/dev/full': No space left on device\" '$T/err'" \
           "--snapshot on a full disk: exit $rc, $(cat "$T/err")"
@@ -48,6 +50,23 @@ check "[ $rc -eq 0 ] && [ -s '$T/ok.tsv' ] && [ ! -s '$T/err' ]" "the same run t
 $CO >"$T/ok.tsv" 2>"$T/err"; rc=$?
 check "[ $rc -eq 0 ] && [ \$(wc -l < '$T/ok.tsv') -eq 51 ]" "coefficients to a file: exit $rc"
 
+# ---- output files that cannot be written are told before the run, not after it
+# (the run had gone to its end, then failed on its --profiles path without printing
+# its summary) ----
+: >"$T/afile"
+for p in "$T/nodir/p.tsv" "$T/afile/p.tsv" "$T"; do
+    case $p in "$T") why='Is a directory' ;; "$T/afile/p.tsv") why='Not a directory' ;; *) why='No such file or directory' ;; esac
+    $SIM --N2 20000 --N1 20000 --t-average 200 --quiet --profiles "$p" >"$T/out" 2>"$T/err"; rc=$?
+    check "[ $rc -eq 2 ] && [ ! -s '$T/out' ] && grep -q \"profiles '$p' cannot be written: $why; nothing run\" '$T/err'" \
+          "--profiles '$p': exit $rc, $(cat "$T/err")"
+done
+$SIM --N2 20000 --N1 20000 --t-average 200 --quiet --snapshot "100:$T/nodir/s.tsv" >"$T/out" 2>"$T/err"; rc=$?
+check "[ $rc -eq 2 ] && [ ! -s '$T/out' ] && grep -q \"snapshot '$T/nodir/s.tsv' cannot be written: No such file or directory; nothing run\" '$T/err'" \
+      "--snapshot into a missing directory: exit $rc, $(cat "$T/err")"
+# a device and a new file in the current directory are writable
+(cd "$T" && $ABS_SIM $SMALL --profiles /dev/null --snapshot 0.5:snap.tsv >out.tsv 2>err.txt); rc=$?
+check "[ $rc -eq 0 ] && [ -s '$T/snap.tsv' ] && grep -q '^eta	' '$T/out.tsv'" "--profiles /dev/null, --snapshot to a relative path: exit $rc, $(cat "$T/err.txt")"
+
 # ---- too little memory: the state (~36 bytes a particle) cannot be had ----
 (ulimit -v 400000 && exec $SIM --N2 20000000 --N1 1000 --t-average 1 --batches 4 --quiet) >"$T/out" 2>"$T/err"; rc=$?
 check "[ $rc -eq 1 ] && [ ! -s '$T/out' ] && grep -q 'out of memory ([0-9]* bytes)' '$T/err'" \
@@ -69,7 +88,11 @@ check "[ $rc -eq 0 ] && cmp -s '$T/h.tsv' '$T/out' && [ \"\$(ls -i '$T/h.ckpt' |
 $SIM --resume "$T/h.ckpt" --checkpoint "$T/h2.ckpt" --quiet >"$T/out" 2>"$T/err"; rc=$?
 check "[ $rc -eq 0 ] && cmp -s '$T/h.tsv' '$T/out' && cmp -s '$T/h.ckpt' '$T/h2.ckpt'" \
       "a finished run copied to another --checkpoint: exit $rc, $(cat "$T/err")"
-# where it cannot be written: exit 2, nothing run
+# a resumed run's --profiles where it cannot be written: exit 2, nothing run
+$SIM --resume "$T/h.ckpt" --profiles "$T/nodir/p.tsv" >"$T/out" 2>"$T/err"; rc=$?
+check "[ $rc -eq 2 ] && [ ! -s '$T/out' ] && grep -q 'cannot be written: No such file or directory; nothing run' '$T/err'" \
+      "--resume with an unwritable --profiles: exit $rc, $(cat "$T/err")"
+# a finished run resumed with --checkpoint where it cannot be written: exit 2, nothing run
 $SIM --resume "$T/h.ckpt" --checkpoint "$T/nodir/x.ckpt" --quiet >"$T/out" 2>"$T/err"; rc=$?
 check "[ $rc -eq 2 ] && [ ! -s '$T/out' ] && grep -q 'not writable; nothing run' '$T/err'" \
       "a finished run to an unwritable --checkpoint: exit $rc, $(cat "$T/err")"
