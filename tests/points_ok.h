@@ -23,6 +23,8 @@ static int run_sane(const options *o, char *why, size_t n)
     char cm[200];
     if (couette_dsmc_config_check(&o->c, cm, sizeof cm) != COUETTE_DSMC_OK) return snprintf(why, n, "config: %s", cm), 0;
     if (o->c.batches < 2 || !(o->c.t_average > 0)) return snprintf(why, n, "no error bars"), 0;
+    if ((long)(o->c.t_average / o->c.dt / o->c.batches + 0.5) / o->c.sample_every < 1)   /* the library's steps a batch */
+        return snprintf(why, n, "batches without a sample"), 0;
     if (o->replicas < 1 || o->replicas > MAX_REPLICAS) return snprintf(why, n, "replicas %d", o->replicas), 0;
     if (!(o->bulk > 0 && o->bulk <= 1) || !(o->every > 0) || o->macro < 1) return snprintf(why, n, "bulk/every/macro"), 0;
     return 1;
