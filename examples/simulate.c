@@ -776,14 +776,21 @@ static int manifest_decode(const unsigned char *m, size_t n, int min_R, couette_
 /* ---------------------------------------------------------------------------------
    Output files
    --------------------------------------------------------------------------------- */
-/* closes a file written with stdio: 1, or 0 having said why (a full disk shows only
-   here, at the flush, or in the stream's error flag) */
+/* 0 if all that was written to f reached it, else why not: a full disk shows only at
+   the flush, or in the stream's error flag from an earlier write */
+static const char *flush_failed(FILE *f)
+{
+    if (fflush(f) == 0 && !ferror(f)) return 0;
+    return errno ? strerror(errno) : "write error";
+}
+
+/* closes a file written with stdio: 1, or 0 having said why */
 static int close_written(FILE *f, const char *path, FILE *log)
 {
-    int bad = ferror(f), e = errno;
-    if (fclose(f) != 0) { bad = 1; e = errno; }
-    if (bad) say(log, "cannot write '%s': %s", path, e ? strerror(e) : "write error");
-    return !bad;
+    const char *why = flush_failed(f);
+    if (fclose(f) != 0 && !why) why = strerror(errno);
+    if (why) say(log, "cannot write '%s': %s", path, why);
+    return !why;
 }
 
 static int write_profiles(const char *path, const couette_dsmc_config *c, const double *blocks, int R, int group,
@@ -887,6 +894,7 @@ static int print_summary(FILE *out, FILE *log, const couette_dsmc_config *c, con
     couette_dsmc_bulk b;
     couette_system sys;
     couette_impurity th;
+    const char *why;
     int st = couette_dsmc_measure_replicas(c, blocks, R, bulk, &b), have;
     if (st != COUETTE_DSMC_OK) {
         say(log, "measurement failed: %s", couette_dsmc_strerror(st));
@@ -914,8 +922,8 @@ static int print_summary(FILE *out, FILE *log, const couette_dsmc_config *c, con
     row(out, "p2_spread", &b.p2_spread, 1, 0.0);
     row(out, "p1_spread", &b.p1_spread, 1, 0.0);
     if (bout) *bout = b;
-    if (fflush(out) != 0 || ferror(out)) {
-        say(log, "cannot write the summary: %s", errno ? strerror(errno) : "write error");
+    if ((why = flush_failed(out)) != 0) {
+        say(log, "cannot write the summary: %s", why);
         return 1;
     }
     return 0;
@@ -2070,8 +2078,9 @@ static int run_sweep(const options *o, int rank, int nranks)
    written to it (--help, a sweep's lines; a failed summary has said so and exits 1) */
 static int stdout_written(int st)
 {
-    if (fflush(stdout) == 0 && !ferror(stdout)) return st;
-    if (st == 0) fprintf(stderr, "%s: cannot write to standard output: %s\n", g_prog, errno ? strerror(errno) : "write error");
+    const char *why = flush_failed(stdout);
+    if (!why) return st;
+    if (st == 0) fprintf(stderr, "%s: cannot write to standard output: %s\n", g_prog, why);
     return st ? st : 1;
 }
 

@@ -135,7 +135,6 @@ printf -- '%s --N1 0 --name gas\n' "$SMALL" >"$T/gpts"
 $SIM --sweep "$T/gpts" --out "$T/gsw" --threads 1 >"$T/out" 2>"$T/err"; rc=$?
 check "[ $rc -eq 0 ] && grep -q '^point gas done .*: a = [0-9.e+-]* +- [0-9.e+-]*, chi = -, eta1 = -$' '$T/out'" \
       "a gas-only sweep point: exit $rc, $(cat "$T/out" "$T/err")"
-: >"$T/afile"
 for d in "$T/afile/sub" "$T/afile"; do
     $SIM --sweep "$T/pts" --out "$d" >"$T/out" 2>"$T/err"; rc=$?
     check "[ $rc -eq 2 ] && grep -q \"cannot create '$d': Not a directory\" '$T/err'" "--out '$d' (a file on the way): exit $rc, $(cat "$T/err")"
