@@ -116,7 +116,8 @@ static void usage(FILE *f)
         "  --snapshot T:FILE    write the instantaneous profiles at time T (TSV) to FILE\n"
         "                       (repeatable, up to 16; replica 0 only)\n"
         "  --checkpoint FILE    save the state to FILE at the start, periodically and on\n"
-        "                       Ctrl-C (exit status 2 at once if FILE cannot be written);\n"
+        "                       Ctrl-C (exit status 2 at once if FILE cannot be written,\n"
+        "                       1 after the summary if the final one cannot);\n"
         "                       with R >= 2 replicas FILE is a small manifest and FILE.<i>\n"
         "                       the image of replica i (each written by its own thread)\n"
         "  --checkpoint-every S seconds between checkpoints [600]\n"
@@ -941,6 +942,7 @@ enum { REP_PENDING, REP_RUNNING, REP_DONE, REP_STOPPED, REP_FAILED };
 
 typedef struct {
     int state, resume, saved;   /* resume: continue from its checkpoint; saved: on stop */
+    int stale;                  /* finished, but its last checkpoint could not be written */
     long steps;                 /* steps taken (progress) */
     double t;                   /* its time */
 } replica;
@@ -1173,7 +1175,7 @@ static void run_replica(set *s, int i, void *mem)
     couette_dsmc *sim = 0;
     char *ck = 0;
     double last_ck;
-    int stop, si;
+    int stop, si, stale;
     long chunk_max = 1 + (long)(2e7 / (double)(s->c.N1 + s->c.N2));
     rc.seed = couette_dsmc_replica_seed(s->c.seed, i);
     if (s->rep[i].resume) {
@@ -1249,10 +1251,11 @@ static void run_replica(set *s, int i, void *mem)
         }
     }
     couette_dsmc_samples_get(sim, block_of(s, i), s->nblock);
-    if (ck) save_checkpoint(ck, sim, s->log);
+    stale = ck && !save_checkpoint(ck, sim, s->log);
     free(ck);
     pthread_mutex_lock(&s->mu);
     s->rep[i].state = REP_DONE;
+    s->rep[i].stale = stale;
     pthread_cond_broadcast(&s->cv);
     pthread_mutex_unlock(&s->mu);
 }
@@ -1627,9 +1630,12 @@ static int outputs_writable(const options *o, FILE *log)
 }
 
 /* Every rank calls this with the same options (nranks > 1: the MPI replicas mode);
-   rank 0 prints the summary to out, messages go to log. Returns the exit status. */
+   rank 0 prints the summary to out, messages go to log. Returns the exit status.
+   stale_fails: a replica that finished but could not write its last checkpoint makes
+   the status 1, after the summary (a resume from there would repeat steps: a script
+   must know); a sweep point's checkpoints are removed once its TAG.tsv is written. */
 static int run_system(const options *o, int rank, int nranks, FILE *log, FILE *out, const couette_dsmc_config *want,
-                      couette_dsmc_bulk *bout)
+                      couette_dsmc_bulk *bout, int stale_fails)
 {
     set s;
     couette_dsmc_config c;
@@ -1678,6 +1684,16 @@ static int run_system(const options *o, int rank, int nranks, FILE *log, FILE *o
     if (!st && rank == 0) {    /* the summary first: profiles that cannot be written do not lose it */
         st = print_summary(out, log, &s.c, s.blocks, R, o->bulk, bout);
         if (o->profiles && !write_profiles(o->profiles, &s.c, s.blocks, R, (int)o->macro, log)) st = 1;
+    }
+    if (!st && stale_fails) {
+        int i, n = 0;
+        for (i = 0; i < R; ++i) n += owned(&s, i) && s.rep[i].stale;
+        if (n && R > 1)
+            say(log, "the summary is complete, but %d of the replicas' final checkpoints (--checkpoint '%s') "
+                "could not be written", n, o->ckpt);
+        else if (n)
+            say(log, "the summary is complete, but the finished run's checkpoint could not be written to '%s'", o->ckpt);
+        if (n) st = 1;
     }
     set_free(&s);
     return st;
@@ -1752,7 +1768,7 @@ static void run_point(const sweep *sw, int k, int rank, result *r)
     o.threads = sw->threads;
     say(log, "point %s (line %d of %s) on rank %d: %s", o.name, p->line, sw->file, rank,
         o.resume ? "resuming from its checkpoint" : "starting");
-    st = run_system(&o, 0, 1, log, out, &p->o.c, &b);
+    st = run_system(&o, 0, 1, log, out, &p->o.c, &b, 0);
     if (fclose(out) != 0 && !st) st = 1;
     out = 0;
     /* the summary at once, atomically: a TAG.tsv is always a whole one */
@@ -2140,7 +2156,7 @@ int couette_sim_main(int argc, char **argv)
     sigaction(SIGINT, &sa, 0);
     sigaction(SIGTERM, &sa, 0);
     if (o.sweep) st = run_sweep(&o, rank, nranks);
-    else st = run_system(&o, rank, nranks, stderr, stdout, 0, 0);
+    else st = run_system(&o, rank, nranks, stderr, stdout, 0, 0, 1);
     st = stdout_written(st);
 #ifdef COUETTE_SIM_MPI
     MPI_Finalize();

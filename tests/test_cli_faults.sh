@@ -3,8 +3,9 @@
 # (/dev/full) under the summary, the profiles, a snapshot, --help and a sweep's
 # report; --profiles and --snapshot paths that cannot be written (told before the
 # run); too little memory (ulimit -v); checkpoints that cannot be written or
-# replaced; the same checkpoint named two ways; a set of replicas and a sweep
-# interrupted; a sweep's --out under a file; the progress bar on a terminal (script).
+# replaced, or are lost at the end of a run; the same checkpoint named two ways; a
+# set of replicas and a sweep interrupted; a sweep's --out under a file; the progress
+# bar on a terminal (script).
 # Each must end with a message on stderr and a nonzero status, or, where nothing
 # failed, do what it says. Run from the repository root after make test's build.
 # Closes with "N passed, N failed".
@@ -108,6 +109,28 @@ $SIM --N2 20000 --N1 20000 --t-transient 0.5 --t-average 4 --batches 2 --quiet -
 $SIM --N2 20000 --N1 20000 --t-transient 0.5 --t-average 4 --batches 2 --quiet >"$T/p0.tsv" 2>&1
 check "[ $rc -eq 0 ] && [ -s '$T/p.ckpt' ] && [ ! -e '$T/p.ckpt.tmp' ] && cmp -s '$T/p.tsv' '$T/p0.tsv'" \
       "checkpoints every chunk change nothing: exit $rc, $(cat "$T/err")"
+
+# ---- a final checkpoint that cannot be written (its directory removed mid-run): the
+# summary is printed, said, exit 1 (a resume would not find the finished run) ----
+FRUN="--N2 20000 --N1 20000 --t-transient 0.5 --t-average 30 --batches 2 --quiet"
+mkdir "$T/gone"
+$SIM $FRUN --checkpoint "$T/gone/f.ckpt" >"$T/out" 2>"$T/err" &
+pid=$!
+wait_until "[ -s '$T/gone/f.ckpt' ] || ! kill -0 $pid 2>/dev/null"
+ran=$(kill -0 $pid 2>/dev/null && echo yes || echo "no, finished before the first checkpoint was seen")
+rm -rf "$T/gone"; wait $pid; rc=$?
+check "[ $rc -eq 1 ] && grep -q '^eta	' '$T/out' && grep -q \"cannot write checkpoint '$T/gone/f.ckpt': No such file or directory\" '$T/err' \
+       && grep -q \"the summary is complete, but the finished run's checkpoint could not be written to '$T/gone/f.ckpt'\" '$T/err'" \
+      "a final checkpoint lost (running when removed: $ran): exit $rc, $(cat "$T/err")"
+mkdir "$T/gone"
+$SIM $FRUN --replicas 2 --threads 2 --checkpoint "$T/gone/r.ckpt" >"$T/out" 2>"$T/err" &
+pid=$!
+wait_until "[ -s '$T/gone/r.ckpt.0' ] && [ -s '$T/gone/r.ckpt.1' ] || ! kill -0 $pid 2>/dev/null"
+ran=$(kill -0 $pid 2>/dev/null && echo yes || echo "no, finished before the first checkpoints were seen")
+rm -rf "$T/gone"; wait $pid; rc=$?
+check "[ $rc -eq 1 ] && grep -q '^eta	' '$T/out' \
+       && grep -q \"the summary is complete, but 2 of the replicas' final checkpoints (--checkpoint '$T/gone/r.ckpt') could not be written\" '$T/err'" \
+      "a replica set's final checkpoints lost (running when removed: $ran): exit $rc, $(cat "$T/err")"
 
 # ---- a replica set interrupted without --checkpoint: exit 130, said what is lost ----
 IRUN="--N2 20000 --N1 20000 --t-transient 4 --t-average 40 --batches 4 --seed 11"
