@@ -182,7 +182,7 @@ $(B)/bench: tests/bench.c tests/bench_baseline.h tests/bench_clock.h tests/bench
 	$(CC) -O3 $(NATIVE) -std=c99 -Wall -Wextra -o $@ $< $(LDLIBS)
 bench: $(B)/bench
 	@$(B)/bench
-# a lower bound of the layer-sorted design of the kinetic step (AVX-512F builds; README)
+# a lower bound of the layer-sorted design of the kinetic step (AVX-512F builds; tests/performance.md)
 $(B)/bench_sorted: tests/bench_sorted.c tests/bench_clock.h tests/bench_stream.h $(HDR) $(DHDR) | $(B)
 	$(CC) -O3 $(NATIVE) -std=c99 -Wall -Wextra -I. -o $@ $< $(LDLIBS)
 bench-sorted: $(B)/bench_sorted
