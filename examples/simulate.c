@@ -635,6 +635,7 @@ static int parse_points(const char *text, size_t n, const char *fname, point **p
     int line = 0, cnt = 0, cap = 0, k;
     *pts = 0;
     *np = 0;
+    if (n >= 3 && !memcmp(text, "\xEF\xBB\xBF", 3)) i = 3;   /* a UTF-8 byte-order mark (editors on Windows) */
     while (i < n) {
         size_t j = i, L;
         options o;

@@ -179,6 +179,9 @@ static void targeted(void)
     EXPECT_FILE("--name p002\n--N2 20000\n", 2, "an explicit name equal to a default one");
     EXPECT_FILE("--name a/b\n", 1, "unsafe name");
     EXPECT_FILE("--N2 20000\r\n--N2 30000\r\n", 0, "CRLF lines");
+    EXPECT_FILE("\xEF\xBB\xBF--N2 20000\r\n--N2 30000\r\n", 0, "a UTF-8 byte-order mark");
+    EXPECT_FILE("\xEF\xBB\xBF", -1, "a byte-order mark alone");
+    EXPECT_FILE("--N2 20000\n\xEF\xBB\xBF--N2 30000\n", 2, "a byte-order mark past the start");
     EXPECT_FILE("--N2 20000", 0, "no final newline");
     EXPECT_FILE("", -1, "empty file");
     EXPECT_FILE("# only\n\n   \n", -1, "comments only");
