@@ -1587,6 +1587,19 @@ static int resolve(const options *o, couette_dsmc_config *c, int *R, FILE *log, 
     return 0;
 }
 
+/* the directory part of path ("." or "/" where it has none), malloc'd (0: out of memory) */
+static char *dir_of(const char *path)
+{
+    const char *slash = strrchr(path, '/');
+    char *d;
+    if (!slash) return str_cat3(".", "", "");
+    if (slash == path) return str_cat3("/", "", "");
+    if (!(d = malloc((size_t)(slash - path) + 1))) return 0;
+    memcpy(d, path, (size_t)(slash - path));
+    d[slash - path] = '\0';
+    return d;
+}
+
 /* whether FILE can be written: an existing one that is not a directory and may be
    written (a device such as /dev/stdout included), or a new one in a writable
    directory. 1, or 0 with errno. Asked before a run, so that a mistyped --profiles or
@@ -1596,28 +1609,94 @@ static int writable_path(const char *path)
 {
     struct stat st;
     char *dir;
-    const char *slash = strrchr(path, '/');
     int ok;
     if (stat(path, &st) == 0) {
         if (S_ISDIR(st.st_mode)) { errno = EISDIR; return 0; }
         return access(path, W_OK) == 0;
     }
     if (errno != ENOENT) return 0;
-    if (!slash) return access(".", W_OK | X_OK) == 0;
-    if (slash == path) return access("/", W_OK | X_OK) == 0;
-    if (!(dir = malloc((size_t)(slash - path) + 1))) return 0;
-    memcpy(dir, path, (size_t)(slash - path));
-    dir[slash - path] = '\0';
+    if (!(dir = dir_of(path))) return 0;
     ok = access(dir, W_OK | X_OK) == 0;     /* (a file there: stat(path) said ENOTDIR) */
     free(dir);
     return ok;
 }
 
+/* the directory of path (by stat) and its last name: 0, or -1 */
+static int place_of(const char *path, struct stat *dir, const char **name)
+{
+    const char *slash = strrchr(path, '/');
+    char *d = dir_of(path);
+    int st = d ? stat(d, dir) : -1;
+    *name = slash ? slash + 1 : path;
+    free(d);
+    return st;
+}
+
+/* Two of a run's files that are one: the same name; the same existing regular file
+   under two names; or, for files not there yet, the same name in the same directory
+   (dir/./f and dir/f). A device (/dev/null twice) is not a clash. */
+static int clash(const char *a, const char *b)
+{
+    struct stat x, y;
+    const char *na, *nb;
+    int ea, eb;
+    if (!a || !b) return 0;
+    ea = stat(a, &x) == 0;
+    eb = stat(b, &y) == 0;
+    if (ea && eb) return x.st_dev == y.st_dev && x.st_ino == y.st_ino && S_ISREG(x.st_mode);
+    if (ea || eb) return 0;
+    if (!strcmp(a, b)) return 1;
+    return place_of(a, &x, &na) == 0 && place_of(b, &y, &nb) == 0 && x.st_dev == y.st_dev && x.st_ino == y.st_ino &&
+           !strcmp(na, nb);
+}
+
+/* whether out is one of the checkpoint files of base (R replicas: the manifest base
+   and base.<i>) */
+static int clash_checkpoint(const char *out, const char *base, int R)
+{
+    int i, hit = clash(out, base);
+    for (i = 0; R > 1 && i < R && !hit; ++i) {
+        char *p = rep_path(base, i, R);
+        hit = !p || clash(out, p);
+        free(p);
+    }
+    return hit;
+}
+
+/* an output file (profiles, a snapshot) that is also another of the run's files: it
+   would be written over that one, the checkpoint it resumed from or writes included
+   (e.g. --profiles FILE --checkpoint FILE had exited 0 with the checkpoint gone). 0,
+   or 2 having said which. */
+static int outputs_distinct(const options *o, int R, FILE *log)
+{
+    const char *what[1 + MAX_SNAPSHOTS], *path[1 + MAX_SNAPSHOTS];
+    int n = 0, i, j;
+    if (o->profiles) { what[n] = "--profiles"; path[n++] = o->profiles; }
+    for (i = 0; i < o->nsnap; ++i) { what[n] = "--snapshot"; path[n++] = o->snap[i].path; }
+    for (i = 0; i < n; ++i) {
+        const char *other = 0;
+        for (j = 0; j < i && !other; ++j)
+            if (clash(path[i], path[j])) other = what[j];
+        if (!other && o->ckpt && clash_checkpoint(path[i], o->ckpt, R)) other = "--checkpoint";
+        if (!other && o->resume && clash_checkpoint(path[i], o->resume, R)) other = "--resume";
+        if (other && !strcmp(other, what[i])) {
+            say(log, "%s '%s' is given twice; nothing run", what[i], path[i]);
+            return 2;
+        }
+        if (other) {
+            say(log, "%s '%s' is also the %s file; nothing run", what[i], path[i], other);
+            return 2;
+        }
+    }
+    return 0;
+}
+
 /* the output files of a run (profiles, snapshots): 0, or 2 having said which cannot
-   be written */
-static int outputs_writable(const options *o, FILE *log)
+   be written or would overwrite another of its files */
+static int outputs_writable(const options *o, int R, FILE *log)
 {
     int i;
+    if (outputs_distinct(o, R, log)) return 2;
     if (o->profiles && !writable_path(o->profiles)) {
         say(log, "--profiles '%s' cannot be written: %s; nothing run", o->profiles, strerror(errno));
         return 2;
@@ -1643,7 +1722,7 @@ static int run_system(const options *o, int rank, int nranks, FILE *log, FILE *o
     int st = 0, R = 1;
     memset(&c, 0, sizeof c);      /* ranks > 0 fill it from rank 0's (gcc cannot see that) */
     if (rank == 0) st = resolve(o, &c, &R, log, want);
-    if (rank == 0 && !st) st = outputs_writable(o, log);
+    if (rank == 0 && !st) st = outputs_writable(o, R, log);
     if ((st = bcast_int(st, nranks)) != 0) return st;
 #ifdef COUETTE_SIM_MPI
     if (nranks > 1) {             /* rank 0's configuration to everyone */

@@ -3,7 +3,8 @@
 # (/dev/full) under the summary, the profiles, a snapshot, --help and a sweep's
 # report; --profiles and --snapshot paths that cannot be written (told before the
 # run); too little memory (ulimit -v); checkpoints that cannot be written or
-# replaced, or are lost at the end of a run; the same checkpoint named two ways; a
+# replaced, or are lost at the end of a run; outputs that name another of the run's
+# files (refused before the run); the same checkpoint named two ways; a
 # set of replicas and a sweep interrupted; a sweep's --out under a file; the progress
 # bar on a terminal (script).
 # Each must end with a message on stderr and a nonzero status, or, where nothing
@@ -68,6 +69,22 @@ check "[ $rc -eq 2 ] && [ ! -s '$T/out' ] && grep -q \"snapshot '$T/nodir/s.tsv'
 (cd "$T" && $ABS_SIM $SMALL --profiles /dev/null --snapshot 0.5:snap.tsv >out.tsv 2>err.txt); rc=$?
 check "[ $rc -eq 0 ] && [ -s '$T/snap.tsv' ] && grep -q '^eta	' '$T/out.tsv'" "--profiles /dev/null, --snapshot to a relative path: exit $rc, $(cat "$T/err.txt")"
 
+# ---- an output that is also another of the run's files is refused before the run
+# (--profiles FILE --checkpoint FILE had exited 0 with the checkpoint written over) ----
+$SIM $SMALL --checkpoint "$T/c1.ckpt" --profiles "$T/c1.ckpt" >"$T/out" 2>"$T/err"; rc=$?
+check "[ $rc -eq 2 ] && [ ! -s '$T/out' ] && [ ! -e '$T/c1.ckpt' ] \
+       && grep -q \"profiles '$T/c1.ckpt' is also the --checkpoint file; nothing run\" '$T/err'" \
+      "--profiles = --checkpoint: exit $rc, $(cat "$T/err")"
+$SIM $SMALL --replicas 2 --threads 1 --checkpoint "$T/c2.ckpt" --snapshot "0.5:$T/c2.ckpt.1" >"$T/out" 2>"$T/err"; rc=$?
+check "[ $rc -eq 2 ] && [ ! -s '$T/out' ] && grep -q \"snapshot '$T/c2.ckpt.1' is also the --checkpoint file; nothing run\" '$T/err'" \
+      "--snapshot = a replica's checkpoint: exit $rc, $(cat "$T/err")"
+$SIM $SMALL --snapshot "0.4:$T/s2.tsv" --snapshot "0.5:$T/./s2.tsv" >"$T/out" 2>"$T/err"; rc=$?
+check "[ $rc -eq 2 ] && grep -q \"snapshot '$T/./s2.tsv' is given twice; nothing run\" '$T/err'" \
+      "two snapshots to one file: exit $rc, $(cat "$T/err")"
+$SIM $SMALL --profiles "$T/pp.tsv" --snapshot "0.5:$T/pp.tsv" >"$T/out" 2>"$T/err"; rc=$?
+check "[ $rc -eq 2 ] && grep -q \"snapshot '$T/pp.tsv' is also the --profiles file; nothing run\" '$T/err'" \
+      "--snapshot = --profiles: exit $rc, $(cat "$T/err")"
+
 # ---- too little memory: the state (~36 bytes a particle) cannot be had ----
 (ulimit -v 400000 && exec $SIM --N2 20000000 --N1 1000 --t-average 1 --batches 4 --quiet) >"$T/out" 2>"$T/err"; rc=$?
 check "[ $rc -eq 1 ] && [ ! -s '$T/out' ] && grep -q 'out of memory ([0-9]* bytes)' '$T/err'" \
@@ -93,6 +110,13 @@ check "[ $rc -eq 0 ] && cmp -s '$T/h.tsv' '$T/out' && cmp -s '$T/h.ckpt' '$T/h2.
 $SIM --resume "$T/h.ckpt" --profiles "$T/nodir/p.tsv" >"$T/out" 2>"$T/err"; rc=$?
 check "[ $rc -eq 2 ] && [ ! -s '$T/out' ] && grep -q 'cannot be written: No such file or directory; nothing run' '$T/err'" \
       "--resume with an unwritable --profiles: exit $rc, $(cat "$T/err")"
+# a resumed run's --profiles naming the checkpoint it resumes from (another way): exit 2,
+# the checkpoint kept
+cp "$T/h.ckpt" "$T/h3.ckpt"
+$SIM --resume "$T/h3.ckpt" --profiles "$T/./h3.ckpt" >"$T/out" 2>"$T/err"; rc=$?
+check "[ $rc -eq 2 ] && [ ! -s '$T/out' ] && cmp -s '$T/h.ckpt' '$T/h3.ckpt' \
+       && grep -q \"profiles '$T/./h3.ckpt' is also the --resume file; nothing run\" '$T/err'" \
+      "--profiles = --resume: exit $rc, $(cat "$T/err")"
 # a finished run resumed with --checkpoint where it cannot be written: exit 2, nothing run
 $SIM --resume "$T/h.ckpt" --checkpoint "$T/nodir/x.ckpt" --quiet >"$T/out" 2>"$T/err"; rc=$?
 check "[ $rc -eq 2 ] && [ ! -s '$T/out' ] && grep -q 'not writable; nothing run' '$T/err'" \
