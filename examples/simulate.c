@@ -2117,6 +2117,24 @@ static int make_dirs(const char *dir)
     return ok;
 }
 
+/* the points file must not be one of the files its points write (DIR/TAG.tsv would
+   make its point look done, DIR/TAG.log be appended to it, DIR/TAG.ckpt be taken for
+   a checkpoint): 0, or 2 having said which */
+static int points_file_apart(const sweep *sw)
+{
+    static const char *const ext[] = {".tsv", ".log", ".ckpt"};
+    int k, e, hit = 0;
+    for (k = 0; k < sw->n && !hit; ++k)
+        for (e = 0; e < 3 && !hit; ++e) {
+            char *f = point_file(sw, k, ext[e]);
+            hit = !f || (e == 2 ? clash_checkpoint(sw->file, f, sw->pts[k].o.replicas) : clash(sw->file, f));
+            if (hit) say(stderr, "the points file '%s' is also point %s's %s file in '%s'; nothing run", sw->file,
+                         sw->pts[k].o.name, ext[e] + 1, sw->dir);
+            free(f);
+        }
+    return hit ? 2 : 0;
+}
+
 static int run_sweep(const options *o, int rank, int nranks)
 {
     char *text = 0, msg[512];
@@ -2149,8 +2167,6 @@ static int run_sweep(const options *o, int rank, int nranks)
         free(pts);
         return 0;
     }
-    if (rank == 0 && !make_dirs(o->out)) { say(stderr, "cannot create '%s': %s", o->out, strerror(errno)); st = 2; }
-    if ((st = bcast_int(st, nranks)) != 0) { free(pts); return st; }
     sw.pts = pts;
     sw.n = np;
     sw.threads = o->threads;
@@ -2158,6 +2174,9 @@ static int run_sweep(const options *o, int rank, int nranks)
     sw.file = o->sweep;
     sw.dir = o->out;
     sw.every = o->every;
+    if (rank == 0 && !make_dirs(o->out)) { say(stderr, "cannot create '%s': %s", o->out, strerror(errno)); st = 2; }
+    if (rank == 0 && !st) st = points_file_apart(&sw);
+    if ((st = bcast_int(st, nranks)) != 0) { free(pts); return st; }
 #ifdef COUETTE_SIM_MPI
     st = rank == 0 ? sweep_dispatch(&sw, nranks) : sweep_client(&sw, rank);
 #else

@@ -4,9 +4,9 @@
 # report; --profiles and --snapshot paths that cannot be written (told before the
 # run); too little memory (ulimit -v); checkpoints that cannot be written or
 # replaced, or are lost at the end of a run; outputs that name another of the run's
-# files (refused before the run); the same checkpoint named two ways; a
-# set of replicas and a sweep interrupted; a sweep's --out under a file; the progress
-# bar on a terminal (script).
+# files (refused before the run); the same checkpoint named two ways; a set of
+# replicas and a sweep interrupted; a sweep's --out under a file; a points file that
+# is one of its points' outputs; the progress bar on a terminal (script).
 # Each must end with a message on stderr and a nonzero status, or, where nothing
 # failed, do what it says. Run from the repository root after make test's build.
 # Closes with "N passed, N failed".
@@ -186,6 +186,18 @@ for d in "$T/afile/sub" "$T/afile"; do
     $SIM --sweep "$T/pts" --out "$d" >"$T/out" 2>"$T/err"; rc=$?
     check "[ $rc -eq 2 ] && grep -q \"cannot create '$d': Not a directory\" '$T/err'" "--out '$d' (a file on the way): exit $rc, $(cat "$T/err")"
 done
+
+# the points file as one of its points' outputs (in --out, another name): refused, kept
+mkdir -p "$T/own"
+printf -- '%s --name p\n' "$SMALL" >"$T/own/p.tsv"
+cp "$T/own/p.tsv" "$T/own/keep"
+$SIM --sweep "$T/own/p.tsv" --out "$T/own/." >"$T/out" 2>"$T/err"; rc=$?
+check "[ $rc -eq 2 ] && cmp -s '$T/own/p.tsv' '$T/own/keep' \
+       && grep -q \"the points file '$T/own/p.tsv' is also point p's tsv file in '$T/own/.'; nothing run\" '$T/err'" \
+      "a points file that is its point's TAG.tsv: exit $rc, $(cat "$T/out" "$T/err")"
+printf -- '%s --name q --replicas 2\n' "$SMALL" >"$T/own/q.ckpt.1"
+$SIM --sweep "$T/own/q.ckpt.1" --out "$T/own" >"$T/out" 2>"$T/err"; rc=$?
+check "[ $rc -eq 2 ] && grep -q \"is also point q's ckpt file\" '$T/err'" "a points file that is a replica's checkpoint: exit $rc, $(cat "$T/err")"
 
 # ---- on a terminal: the progress bar, one line redrawn (script gives a terminal) ----
 if command -v script >/dev/null 2>&1; then
