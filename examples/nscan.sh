@@ -10,7 +10,7 @@
 #     (dy = 0.032) at the sweep's dt, transient and averaging time; R replicas per N
 #     (couette-sim --replicas, errors from their scatter), 32 at N = 25 down to 4 at
 #     N = 200 (the same total particles); reported: (dsmc - theory)/theory of chi,
-#     eta, eta1, N1 and its error.
+#     eta, eta1, N1, M1 and its error.
 #
 #   sh examples/nscan.sh           about 25 CPU-minutes; table to examples/figures/nscan.tsv
 #   NSCAN_OUT=file NSCAN_JOBS=2    elsewhere; threads for the replicas [1]
@@ -53,7 +53,7 @@ for n in $sh; do
     N=$((250 * n)); R=$((800 / n))
     "$SIM" --quiet --alpha22 0.9 --mu 2 --omega 1 --L 8 --U 10 --N2 $N --N1 $N --layers 250 --t-transient 62 \
         --t-average 150 --batches 64 --seed 1 --replicas $R --threads "$JOBS" >"$T/sh$n.tsv"
-    awk -F '\t' -v n="$n" '$1 == "chi" || $1 == "eta" || $1 == "eta1" || $1 == "N1" {
+    awk -F '\t' -v n="$n" '$1 == "chi" || $1 == "eta" || $1 == "eta1" || $1 == "N1" || $1 == "M1" {
             printf "shear\t%d\t%s\t%+.5f\t%.5f\n", n, $1, ($2 - $4) / $4, $3 / $4 }' "$T/sh$n.tsv" >>"$T/table"
     echo "nscan: shear, $n a layer done" >&2
 done
