@@ -1691,12 +1691,45 @@ static int outputs_distinct(const options *o, int R, FILE *log)
     return 0;
 }
 
-/* the output files of a run (profiles, snapshots): 0, or 2 having said which cannot
-   be written or would overwrite another of its files */
+/* A replica set resumed from one place and checkpointed to another: none of the new
+   checkpoint's files (the manifest, FILE.<i>) may be one of the resumed set's, which
+   write_manifest would remove or write over before they are read (--resume A
+   --checkpoint A.1 had put the new manifest over replica 1's state). 0, or 2 having
+   said which. */
+static int checkpoints_apart(const options *o, int R, FILE *log)
+{
+    struct stat *in, st;
+    int i, j, m = 0, st2 = 0;
+    if (!o->ckpt || !o->resume || R < 2 || same_file(o->ckpt, o->resume)) return 0;
+    if (!(in = malloc(sizeof *in * (size_t)(R + 1)))) { say(log, "out of memory"); return 1; }
+    for (i = -1; i < R; ++i) {              /* the resumed set's files that exist */
+        char *p = i < 0 ? str_cat3(o->resume, "", "") : rep_path(o->resume, i, R);
+        if (p && stat(p, &in[m]) == 0 && S_ISREG(in[m].st_mode)) ++m;
+        free(p);
+    }
+    for (i = -1; i < R && !st2; ++i) {
+        char *p = i < 0 ? str_cat3(o->ckpt, "", "") : rep_path(o->ckpt, i, R);
+        if (!p) { say(log, "out of memory"); st2 = 1; break; }
+        if (stat(p, &st) == 0)
+            for (j = 0; j < m && !st2; ++j)
+                if (st.st_dev == in[j].st_dev && st.st_ino == in[j].st_ino) {
+                    say(log, "--checkpoint '%s' would write '%s', a file of the --resume set '%s'; nothing run", o->ckpt, p,
+                        o->resume);
+                    st2 = 2;
+                }
+        free(p);
+    }
+    free(in);
+    return st2;
+}
+
+/* the output files of a run (profiles, snapshots, checkpoints): 0, or 2 having said
+   which cannot be written or would overwrite another of its files */
 static int outputs_writable(const options *o, int R, FILE *log)
 {
-    int i;
+    int i, st;
     if (outputs_distinct(o, R, log)) return 2;
+    if ((st = checkpoints_apart(o, R, log)) != 0) return st;
     if (o->profiles && !writable_path(o->profiles)) {
         say(log, "--profiles '%s' cannot be written: %s; nothing run", o->profiles, strerror(errno));
         return 2;

@@ -117,6 +117,17 @@ $SIM --resume "$T/h3.ckpt" --profiles "$T/./h3.ckpt" >"$T/out" 2>"$T/err"; rc=$?
 check "[ $rc -eq 2 ] && [ ! -s '$T/out' ] && cmp -s '$T/h.ckpt' '$T/h3.ckpt' \
        && grep -q \"profiles '$T/./h3.ckpt' is also the --resume file; nothing run\" '$T/err'" \
       "--profiles = --resume: exit $rc, $(cat "$T/err")"
+# a replica set resumed with --checkpoint naming one of its own replica files: exit 2,
+# the set kept (the new manifest had been written over replica 1's state)
+$SIM $SMALL --replicas 2 --threads 1 --checkpoint "$T/set.ckpt" >"$T/set.tsv" 2>"$T/err"
+cp "$T/set.ckpt.1" "$T/set1.keep"
+$SIM --resume "$T/set.ckpt" --checkpoint "$T/./set.ckpt.1" --quiet >"$T/out" 2>"$T/err"; rc=$?
+check "[ $rc -eq 2 ] && [ ! -s '$T/out' ] && cmp -s '$T/set.ckpt.1' '$T/set1.keep' \
+       && grep -q \"checkpoint '$T/./set.ckpt.1' would write '$T/./set.ckpt.1', a file of the --resume set '$T/set.ckpt'; nothing run\" '$T/err'" \
+      "--checkpoint = a resumed set's replica file: exit $rc, $(cat "$T/err")"
+$SIM --resume "$T/set.ckpt" --checkpoint "$T/set2.ckpt" --quiet >"$T/out" 2>"$T/err"; rc=$?
+check "[ $rc -eq 0 ] && cmp -s '$T/set.tsv' '$T/out' && cmp -s '$T/set.ckpt.1' '$T/set2.ckpt.1'" \
+      "a finished set copied to another --checkpoint: exit $rc, $(cat "$T/err")"
 # a finished run resumed with --checkpoint where it cannot be written: exit 2, nothing run
 $SIM --resume "$T/h.ckpt" --checkpoint "$T/nodir/x.ckpt" --quiet >"$T/out" 2>"$T/err"; rc=$?
 check "[ $rc -eq 2 ] && [ ! -s '$T/out' ] && grep -q 'not writable; nothing run' '$T/err'" \
