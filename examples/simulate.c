@@ -1657,7 +1657,7 @@ static int clash_checkpoint(const char *out, const char *base, int R)
     int i, hit = clash(out, base);
     for (i = 0; R > 1 && i < R && !hit; ++i) {
         char *p = rep_path(base, i, R);
-        hit = !p || clash(out, p);
+        hit = !p || clash(out, p);      /* (out of memory: refused, as if it clashed) */
         free(p);
     }
     return hit;
@@ -2160,7 +2160,8 @@ static int points_file_apart(const sweep *sw)
     for (k = 0; k < sw->n && !hit; ++k)
         for (e = 0; e < 3 && !hit; ++e) {
             char *f = point_file(sw, k, ext[e]);
-            hit = !f || (e == 2 ? clash_checkpoint(sw->file, f, sw->pts[k].o.replicas) : clash(sw->file, f));
+            if (!f) { say(stderr, "out of memory"); return 1; }
+            hit = e == 2 ? clash_checkpoint(sw->file, f, sw->pts[k].o.replicas) : clash(sw->file, f);
             if (hit) say(stderr, "the points file '%s' is also point %s's %s file in '%s'; nothing run", sw->file,
                          sw->pts[k].o.name, ext[e] + 1, sw->dir);
             free(f);
