@@ -1669,10 +1669,19 @@ static int clash_checkpoint(const char *out, const char *base, int R)
    or 2 having said which. */
 static int outputs_distinct(const options *o, int R, FILE *log)
 {
-    const char *what[1 + MAX_SNAPSHOTS], *path[1 + MAX_SNAPSHOTS];
-    int n = 0, i, j;
+    const char *what[2 + MAX_SNAPSHOTS], *path[2 + MAX_SNAPSHOTS];
+    struct stat so, st;
+    int n = 0, i, j, out_file = fstat(fileno(stdout), &so) == 0 && S_ISREG(so.st_mode);
     if (o->profiles) { what[n] = "--profiles"; path[n++] = o->profiles; }
     for (i = 0; i < o->nsnap; ++i) { what[n] = "--snapshot"; path[n++] = o->snap[i].path; }
+    if (o->ckpt) { what[n] = "--checkpoint"; path[n] = o->ckpt; }
+    /* standard output redirected to one of them: the file would be replaced (renamed
+       over) or rewritten under the summary, which would be lost */
+    for (i = 0; out_file && i < n + (o->ckpt != 0); ++i)
+        if (stat(path[i], &st) == 0 && st.st_dev == so.st_dev && st.st_ino == so.st_ino) {
+            say(log, "%s '%s' is also standard output; nothing run", what[i], path[i]);
+            return 2;
+        }
     for (i = 0; i < n; ++i) {
         const char *other = 0;
         for (j = 0; j < i && !other; ++j)

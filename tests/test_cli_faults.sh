@@ -85,6 +85,19 @@ $SIM $SMALL --profiles "$T/pp.tsv" --snapshot "0.5:$T/pp.tsv" >"$T/out" 2>"$T/er
 check "[ $rc -eq 2 ] && grep -q \"snapshot '$T/pp.tsv' is also the --profiles file; nothing run\" '$T/err'" \
       "--snapshot = --profiles: exit $rc, $(cat "$T/err")"
 
+# standard output redirected to an output file: refused (the profiles' fopen had
+# truncated the summary away, a checkpoint's rename put it in a deleted file); to a pipe
+# --profiles /dev/stdout still follows the summary
+$SIM $SMALL --profiles "$T/so.tsv" >"$T/so.tsv" 2>"$T/err"; rc=$?
+check "[ $rc -eq 2 ] && grep -q \"profiles '$T/so.tsv' is also standard output; nothing run\" '$T/err'" \
+      "--profiles FILE > FILE: exit $rc, $(cat "$T/err")"
+$SIM $SMALL --checkpoint "$T/so.ckpt" >"$T/so.ckpt" 2>"$T/err"; rc=$?
+check "[ $rc -eq 2 ] && grep -q \"checkpoint '$T/so.ckpt' is also standard output; nothing run\" '$T/err'" \
+      "--checkpoint FILE > FILE: exit $rc, $(cat "$T/err")"
+{ $SIM $SMALL --profiles /dev/stdout 2>"$T/err"; echo $? >"$T/rc"; } | cat >"$T/out"
+check "[ \"\$(cat '$T/rc')\" = 0 ] && grep -q '^eta	' '$T/out' && grep -q '^y	s	n_2' '$T/out'" \
+      "--profiles /dev/stdout into a pipe: exit $(cat "$T/rc"), $(cat "$T/err")"
+
 # ---- too little memory: the state (~36 bytes a particle) cannot be had ----
 (ulimit -v 400000 && exec $SIM --N2 20000000 --N1 1000 --t-average 1 --batches 4 --quiet) >"$T/out" 2>"$T/err"; rc=$?
 check "[ $rc -eq 1 ] && [ ! -s '$T/out' ] && grep -q 'out of memory ([0-9]* bytes)' '$T/err'" \
