@@ -468,6 +468,9 @@ static int parse_options(int argc, char **argv, int from, options *o, char *msg,
         if (!v) return failf(msg, len, "%s needs a value (see --help)", f);
         ++i;
         if (!is_one_of(f, not_run)) ++o->run_flags;
+        if (!v[0] && (!strcmp(f, "--profiles") || !strcmp(f, "--checkpoint") || !strcmp(f, "--resume") ||
+                      !strcmp(f, "--sweep") || !strcmp(f, "--out")))   /* ('' had run to its end, then failed) */
+            return failf(msg, len, "%s needs a file name, got ''", f);
         if (!strcmp(f, "--profiles")) o->profiles = v;
         else if (!strcmp(f, "--checkpoint")) o->ckpt = v;
         else if (!strcmp(f, "--resume")) o->resume = v;

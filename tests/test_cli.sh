@@ -19,6 +19,11 @@ for args in "--bogus 1" "--N2 0" "--N1 -1" "--L -1" "--L 0" "--L nan" "--dt 1" "
     $SIM $args >"$T/out" 2>"$T/err"; rc=$?
     check "[ $rc -eq 2 ] && [ -s '$T/err' ] && [ ! -s '$T/out' ]" "'$args': exit $rc, stderr '$(head -c 80 "$T/err")'"
 done
+# an empty file name (--profiles '' had run to its end, then failed on it)
+for f in --profiles --checkpoint --resume --sweep --out; do
+    $SIM --N2 2000 --N1 0 --t-average 1 --quiet $f '' >"$T/out" 2>"$T/err"; rc=$?
+    check "[ $rc -eq 2 ] && [ ! -s '$T/out' ] && grep -q -- \"$f needs a file name, got ''\" '$T/err'" "$f '': exit $rc, $(cat "$T/err")"
+done
 # batches without samples are refused before the run (they had run to the end and
 # failed there, "measurement failed"): 0.054 / 0.003 / 2 = 9 steps a batch < 10
 # (--sample-every), 0.06 gives 10: one sample each, run
