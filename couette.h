@@ -117,6 +117,7 @@ COUETTE_DEF const char *couette_strerror(int status);
 #define COUETTE_SIZE_RATIO_MIN 1e-3  /* omega = sigma1/sigma2 */
 #define COUETTE_SIZE_RATIO_MAX 1e3
 #define COUETTE_SHEAR_MAX 1e3        /* reduced shear rate a */
+#define COUETTE_Y_MAX 1e150          /* |y| of the integrals (the gas reaches ~5e5 at a = 1e3) */
 
 /* Tolerances. Zero fields mean "default". */
 typedef struct {
@@ -134,8 +135,10 @@ COUETTE_DEF double couette_dawson(double x);  /* D(x) = e^{-x^2} int_0^x e^{t^2}
 
 /* ---- the integrals of Sec. III ----
    F_{k,m}(y,z) (III.12), (0.7); Ghat = G/sqrt(2y) (III.13); Hhat = H/sqrt(2y)
-   (III.13bis) with the z-exponent correction above. Any real y (y < 0: real
-   continuation), z >= 0. */
+   (III.13bis) with the z-exponent correction above. Any real y with |y| <=
+   COUETTE_Y_MAX (y < 0: real continuation), any finite z >= 0; outside, EDOMAIN (the
+   integrand's scale 1/sqrt(2|y|) leaves the quadrature's reach past ~1e160, and 2y
+   overflows near DBL_MAX, which had read the kernel tables out of bounds). */
 typedef struct {
     double F[2][3];        /* F_{k,m}(y,z), k = 0,1, m = 0,1,2 */
     double Fhat[2][3];     /* F_{k,m}/y, finite at y = 0 (the (A2) limit there) */
@@ -1648,9 +1651,8 @@ static void couette__estrin2(const double *a, const double *b, double s, double 
 static void couette__kxy_mid(int pos, double r, double *kx, double *ky)
 {
     const double (*tab)[2][COUETTE__NK] = pos ? couette__kpos : couette__kneg;
-    int j = (int)(2.0 * r);
+    int j = r >= 0.0 && r < 8.0 ? (int)(2.0 * r) : 15;   /* (NaN: a NaN result, within the table) */
     double s;
-    if (j > 15) j = 15;
     s = 4.0 * r - 2.0 * j - 1.0;              /* [j/2, (j+1)/2] -> [-1, 1] */
     couette__estrin2(tab[j][0], tab[j][1], s, kx, ky);
     if (j == 0) {
@@ -1894,7 +1896,7 @@ static int couette__integrals(double y, double z, const couette_options *op, cou
     double ws, whi, xi_hi, h = COUETTE__H0, kappa;
     int i, L, n, neval = 0, converged = 0, lmin;
 
-    if (!out || !COUETTE__ISFINITE(y) || !COUETTE__ISFINITE(z) || z < 0)
+    if (!out || !(COUETTE_FABS(y) <= COUETTE_Y_MAX) || !COUETTE__ISFINITE(z) || z < 0)
         return COUETTE_EDOMAIN;
     ws = 1.0 / (1.0 + z);
     if (y != 0) {

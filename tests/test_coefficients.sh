@@ -42,6 +42,12 @@ check "[ $rc -eq 0 ] && awk -F'\t' 'NR > 1 { v[NR - 1] = \$1 } END { exit !(NR =
 $CO --alpha22 0.8 --a 0.1,1 >"$T/o" 2>"$T/e"; rc=$?
 check "[ $rc -eq 1 ] && grep -q 'a = 0.1 skipped' '$T/e' && [ \$(wc -l <'$T/o') -eq 2 ]" "a below a_min: exit $rc, $(head -c 120 "$T/e")"
 
+# gamma far beyond a = 1e3, to DBL_MAX: skipped as outside the domain, exit 1 (1e308
+# had crashed the program, 1e300 said "no solution"); the point before it printed
+$CO --gamma 1,1e300,1e308,-1e308,1.7976931348623157e308 >"$T/o" 2>"$T/e"; rc=$?
+check "[ $rc -eq 1 ] && [ \$(grep -c 'skipped: argument outside the domain' '$T/e') -eq 4 ] && [ \$(wc -l <'$T/o') -eq 2 ]" \
+      "--gamma up to DBL_MAX: exit $rc, $(head -c 200 "$T/e")"
+
 # --thresholds: six columns; the elastic gas has a_th = a_min = 0
 $CO --thresholds 0.5:1:3 >"$T/o" 2>"$T/e"; rc=$?
 check "[ $rc -eq 0 ] && awk -F'\t' 'NR == 1 { if (NF != 6) bad = 1; next } { if (NF != 6) bad = 1; last2 = \$2; last3 = \$3 }

@@ -158,6 +158,33 @@ static void test_integrals(void)
         CHECK(couette_integrals_eval(1.0, -0.1, 0, &I) == COUETTE_EDOMAIN, "z < 0");
         CHECK(couette_integrals_eval(1.0, HUGE_VAL, 0, &I) == COUETTE_EDOMAIN, "z = Inf");
         CHECK(couette_integrals_eval(1.0, 0.1, 0, 0) == COUETTE_EDOMAIN, "NULL out");
+        /* |y| <= COUETTE_Y_MAX: beyond it EDOMAIN (y near DBL_MAX had overflowed 2y, made
+           the kernel argument NaN and read its table out of bounds; between ~1e300 and
+           that, NaN integrals came back with COUETTE_OK) */
+        {
+            const double big[] = {1.0000001 * COUETTE_Y_MAX, 1e200, 1e306, 8.99e307, DBL_MAX};
+            int k;
+            for (k = 0; k < 5; ++k) {
+                CHECK(couette_integrals_eval(big[k], 0.1, 0, &I) == COUETTE_EDOMAIN, "y = %g", big[k]);
+                CHECK(couette_integrals_eval(-big[k], 0.1, 0, &I) == COUETTE_EDOMAIN, "y = -%g", big[k]);
+                CHECK(couette_F(0, 0, big[k], 0.1) != couette_F(0, 0, big[k], 0.1), "F00 at y = %g is NaN", big[k]);
+            }
+        }
+    }
+    /* the largest |y| against the integrals' leading asymptote F_{0,0}/y -> -1/((1+z) y)
+       (its corrections are O(|y|^{-1/2})), both signs, at the edge of the domain */
+    {
+        const double ys[] = {1e100, -1e100, COUETTE_Y_MAX, -COUETTE_Y_MAX}, zs[] = {0.0, 0.05, 0.5};
+        int i, j, k;
+        for (i = 0; i < 4; ++i)
+            for (j = 0; j < 3; ++j) {
+                couette_integrals I;
+                int st = couette_integrals_eval(ys[i], zs[j], 0, &I), fin = 1;
+                for (k = 0; k < 6; ++k) fin = fin && isfinite(I.Fhat[k / 3][k % 3]);
+                CHECK(st == COUETTE_OK && fin && isfinite(I.Q[2]) && isfinite(I.GX) && isfinite(I.Hhat) &&
+                          near(I.Fhat[0][0] * ys[i] * (1.0 + zs[j]), -1.0, 1e-13, 0),
+                      "y = %g, z = %g: status %d, F00 y (1+z) = %.17g", ys[i], zs[j], st, I.Fhat[0][0] * ys[i] * (1.0 + zs[j]));
+            }
         CHECK(couette_F(2, 0, 1, 0.1) != couette_F(2, 0, 1, 0.1), "bad k gives NaN");
         CHECK(couette_F(0, 3, 1, 0.1) != couette_F(0, 3, 1, 0.1), "bad m gives NaN");
         CHECK(couette_Ghat(4, 1, 0.1) != couette_Ghat(4, 1, 0.1), "bad d gives NaN");
@@ -331,6 +358,17 @@ static void test_gas(void)
             CHECK(couette_gas_at_gamma(3, 0.9, 1e6, &g) == COUETTE_EDOMAIN && couette_a_of_gamma(3, 0.9, 1e6, &a) == COUETTE_EDOMAIN &&
                       a == -7.0 && couette_impurity_at_gamma(&s, 1e6, &m) == COUETTE_EDOMAIN,
                   "gamma beyond a = COUETTE_SHEAR_MAX");
+            {   /* and far beyond, to DBL_MAX (1e308 had crashed couette_gas_at_gamma) */
+                const double gs[] = {1e20, 1e100, COUETTE_Y_MAX, 1e300, 1e308, DBL_MAX};
+                int k;
+                for (k = 0; k < 6; ++k)
+                    CHECK(couette_gas_at_gamma(3, 0.9, gs[k], &g) == COUETTE_EDOMAIN &&
+                              couette_gas_at_gamma(2, 1.0, gs[k], &g) == COUETTE_EDOMAIN &&
+                              couette_impurity_at_gamma(&s, gs[k], &m) == COUETTE_EDOMAIN &&
+                              couette_gas_at_gamma(3, 0.3, -gs[k], &g) != COUETTE_OK &&
+                              couette_impurity_at_gamma(&s, -gs[k], &m) != COUETTE_OK,
+                          "gamma = +-%g: refused", gs[k]);
+            }
             for (dd = 2; dd <= 3; ++dd) {
                 const double alphas[] = {0.3, 0.8, 1.0};
                 int j;
