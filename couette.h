@@ -2607,13 +2607,21 @@ static double couette__imp_f(double lchi, void *ctx)
    the direction of increasing f: the first with slope s0 (an estimate, overshooting
    the predicted root by r->overshoot), later ones by secant extrapolation
    overshooting by 20 % (safeguarded to [1/4, 4] times the previous step, doubling
-   when the secant is useless), x kept in [-700, 700] (chi = e^x finite), until the
-   sign changes; Brent's method then works on that bracket. If f stays negative
+   when the secant is useless), x kept in [-COUETTE__LCHI_MAX, COUETTE__LCHI_MAX], until
+   the sign changes; Brent's method then works on that bracket. If f stays negative
    upwards, the stable root can only lie below x0, beyond a positive bump of f
    (f turns down again before Phi_inf < 0: a second, unstable root above it): f is
    scanned downwards for a positive value, then for the negative one below it.
    COUETTE__NOROOT: f < 0 everywhere it was looked at. */
 #define COUETTE__NOROOT 1
+/* |log chi| searched: chi in [1e-150, 1e150], so that the outputs, which go as chi^2
+   (lambda1, phi1), stay finite. The search had run to |x| = 700, where the evaluation
+   of Phi is no longer sound: at x = 700 (chi = 1e304) its gas term vanished and the
+   spurious sign change was returned as a root, with lambda1 = Inf and COUETTE_OK (a
+   light impurity, mu = 1e-4, alpha12 = 1, alpha22 = 0.05, d = 2, a = 1, whose chi
+   diverges: Phi_inf < 0). A root beyond is reported as no root: EDIVERGE (Phi_inf
+   <= 0) or ENOCONVERGE. */
+#define COUETTE__LCHI_MAX 345.0
 static int couette__imp_bracket(couette__improot *r, double x, double fx, double step, double *xa, double *fa,
                                 double *xb, double *fb)
 {
@@ -2621,8 +2629,8 @@ static int couette__imp_bracket(couette__improot *r, double x, double fx, double
     for (k = 0; k < 80; ++k) {
         double xp = x, fp = fx;
         x += step;
-        if (x < -700.0) x = -700.0;
-        if (x > 700.0) x = 700.0;
+        if (x < -COUETTE__LCHI_MAX) x = -COUETTE__LCHI_MAX;
+        if (x > COUETTE__LCHI_MAX) x = COUETTE__LCHI_MAX;
         if (x == xp) return COUETTE__NOROOT;
         fx = couette__imp_f(x, r);
         if (fx != fx) return r->status != COUETTE_OK ? r->status : COUETTE_ENOCONVERGE;
@@ -2656,8 +2664,8 @@ static int couette__imp_root(couette__improot *r, double x0, double s0, int max_
         /* f < 0 from x0 upwards: look below x0 for f > 0 */
         double x = x0, f;
         st = COUETTE__NOROOT;
-        for (k = 0, step = 0.5; k < 40 && x > -700.0; ++k, step *= 2.0) {
-            x = x0 - step < -700.0 ? -700.0 : x0 - step;
+        for (k = 0, step = 0.5; k < 40 && x > -COUETTE__LCHI_MAX; ++k, step *= 2.0) {
+            x = x0 - step < -COUETTE__LCHI_MAX ? -COUETTE__LCHI_MAX : x0 - step;
             f = couette__imp_f(x, r);
             if (f != f) return r->status != COUETTE_OK ? r->status : COUETTE_ENOCONVERGE;
             /* positive beyond rounding (f -> 0- as chi -> 0, where its sign is noise) */

@@ -4,7 +4,7 @@
    of a_th), against the mpmath references of tests/solver_data.h
    (tests/gen_solver_ref.py) where it is ill-conditioned, and the temperature ratio of
    (n9) wherever it exists, with COUETTE_EDIVERGE exactly where it has no root.
-   `test_solver quick` runs fewer round trips (sanitizer build). Closes with
+   `test_solver quick` runs fewer round trips and edge points (sanitizer build). Closes with
    "N passed, N failed". */
 #define COUETTE_IMPLEMENTATION
 #include "../couette.h"
@@ -276,6 +276,59 @@ static void test_random_impurities(int n)
     printf("   %d random impurities: %d roots (%d with Phi_inf < 0), %d COUETTE_EDIVERGE\n", n, nok, nboth, ndiv);
 }
 
+/* The domain's edges (alpha down to 1e-300, mu 1e-4 to 1e4, omega 1e-3 to 1e3, a from 0
+   to 1e3): every COUETTE_OK comes with finite outputs, every COUETTE_EDIVERGE with
+   Phi_inf <= 0, and no other status than those and COUETTE_ENOSOLUTION. Before
+   2026-12-21 the chi search ran to chi = e^700, where Phi's evaluation fails: 10 of
+   these 24500 came back COUETTE_OK with chi ~ 1e304 and lambda1 = Inf, 99 with
+   COUETTE_ENOCONVERGE (all of them divergent). step > 1 thins the grid. */
+static void test_domain_edges(int step)
+{
+    static const double al[] = {1e-300, 1e-6, 0.05, 0.3, 0.7, 0.95, 1.0}, a12[] = {1e-300, 0.05, 0.5, 0.9, 1.0};
+    static const double as[] = {0, 1e-300, 0.01, 0.2, 0.5, 1, 3, 30, 300, 1000};
+    static const double mus[] = {1e-4, 1e-3, 0.1, 1, 10, 1e3, 1e4}, oms[] = {1e-3, 0.5, 1, 2, 1e3};
+    couette_options o = couette__opts(0);
+    long idx = 0;
+    int d, i, j, k, l, m, n = 0, bad = 0, cnt[3] = {0, 0, 0};
+    g_group = "domain edges";
+    for (d = 2; d <= 3; ++d) for (i = 0; i < 7; ++i) for (m = 0; m < 5; ++m) for (j = 0; j < 10; ++j)
+        for (k = 0; k < 7; ++k) for (l = 0; l < 5; ++l) {
+            couette_system s;
+            couette_impurity p;
+            int st, q, fin = 1;
+            if (idx++ % step) continue;
+            s.d = d; s.alpha22 = al[i]; s.alpha12 = a12[m]; s.mu = mus[k]; s.omega = oms[l];
+            st = couette_impurity_solve(&s, as[j], &p);
+            ++n;
+            if (st == COUETTE_OK) {
+                const double v[] = {p.chi, p.eta1, p.N1, p.M1, p.lambda1, p.phi1, p.P1xx, p.P1yy, p.P1zz, p.P1xy, p.T12_T1,
+                                    p.nu1_nu2, p.zeta_t, p.a_t, p.gamma_t, p.gas.gamma, p.gas.eta, p.gas.lambda, p.gas.phi};
+                for (q = 0; q < 19; ++q) fin = fin && isfinite(v[q]);
+                cnt[0]++;
+            } else if (st == COUETTE_EDIVERGE) {
+                couette_gas g;
+                int nev = 0;
+                fin = couette_gas_solve(d, al[i], as[j], &g) == COUETTE_OK && couette__imp_phi_inf(&s, g.gamma, &o, &nev) <= 0;
+                cnt[1]++;
+            } else {
+                fin = st == COUETTE_ENOSOLUTION;
+                cnt[2]++;
+            }
+            if (!fin && bad++ < 5)
+                printf("   status %d: d=%d a22=%g a12=%g mu=%g om=%g a=%g chi=%g lambda1=%g\n", st, d, al[i], a12[m], mus[k],
+                       oms[l], as[j], st == COUETTE_OK ? p.chi : 0.0, st == COUETTE_OK ? p.lambda1 : 0.0);
+        }
+    CHECK(bad == 0, "%d of %d impurities at the domain's edges with a wrong status or non-finite outputs", bad, n);
+    CHECK(cnt[0] > n / 2 && cnt[1] > 0, "the edges give roots (%d) and divergence (%d)", cnt[0], cnt[1]);
+    {   /* the case found: a light impurity whose chi diverges */
+        couette_system s = {2, 0.05, 1.0, 1e-4, 1.0};
+        couette_impurity p;
+        CHECK(couette_impurity_solve(&s, 1.0, &p) == COUETTE_EDIVERGE, "d=2 a22=0.05 a12=1 mu=1e-4 a=1: EDIVERGE");
+    }
+    printf("   %d impurities at the domain's edges: %d roots, %d COUETTE_EDIVERGE, %d COUETTE_ENOSOLUTION\n", n, cnt[0],
+           cnt[1], cnt[2]);
+}
+
 int main(int argc, char **argv)
 {
     int quick = argc > 1 && !strcmp(argv[1], "quick");
@@ -284,6 +337,7 @@ int main(int argc, char **argv)
     test_branch_ends();
     test_round_trips(quick ? 5000 : 100000);
     test_random_impurities(quick ? 200 : 2000);
+    test_domain_edges(quick ? 7 : 1);
     printf("%d passed, %d failed\n", g_pass, g_fail);
     return g_fail != 0;
 }
