@@ -21,7 +21,7 @@ for args in "--bogus 1" "--N2 0" "--N1 -1" "--L -1" "--L 0" "--L nan" "--dt 1" "
 done
 # an empty file name (--profiles '' had run to its end, then failed on it)
 for f in --profiles --checkpoint --resume --sweep --out; do
-    $SIM --N2 2000 --N1 0 --t-average 1 --quiet $f '' >"$T/out" 2>"$T/err"; rc=$?
+    $SIM --N2 2000 --N1 0 --t-transient 0.3 --t-average 1 --batches 4 --quiet $f '' >"$T/out" 2>"$T/err"; rc=$?
     check "[ $rc -eq 2 ] && [ ! -s '$T/out' ] && grep -q -- \"$f needs a file name, got ''\" '$T/err'" "$f '': exit $rc, $(cat "$T/err")"
 done
 # batches without samples are refused before the run (they had run to the end and
