@@ -4,7 +4,8 @@
    of a_th), against the mpmath references of tests/solver_data.h
    (tests/gen_solver_ref.py) where it is ill-conditioned, and the temperature ratio of
    (n9) wherever it exists, with COUETTE_EDIVERGE exactly where it has no root.
-   `test_solver quick` runs fewer round trips and edge points (sanitizer build). Closes with
+   `test_solver quick` runs fewer round trips and edge points (sanitizer build); the
+   domain's edges by a and by gamma (test_domain_edges, test_gamma_edges). Closes with
    "N passed, N failed". */
 #define COUETTE_IMPLEMENTATION
 #include "../couette.h"
@@ -329,6 +330,46 @@ static void test_domain_edges(int step)
            cnt[1], cnt[2]);
 }
 
+/* States given by gamma, from -COUETTE_Y_MAX to COUETTE_Y_MAX, at the same kind of
+   edges: every COUETTE_OK finite (gas, impurity, a(gamma)), every failure one of
+   EDOMAIN (a beyond 1e3), ENOSOLUTION (beyond the continued branch) or EDIVERGE. */
+static void test_gamma_edges(void)
+{
+    static const double al[] = {1e-300, 0.05, 0.5, 0.95, 1.0}, a12[] = {1e-300, 0.5, 1.0};
+    static const double gs[] = {-COUETTE_Y_MAX, -1e3, -1, -0.1, -0.01, -1e-3, -1e-300, 0, 1e-300, 1e-3, 0.1, 1, 10,
+                                1e3, 1e5, 1e6, COUETTE_Y_MAX};
+    static const double mus[] = {1e-4, 1, 1e4}, oms[] = {1e-3, 1, 1e3};
+    int d, i, j, k, l, m, n = 0, bad = 0, nok = 0;
+    g_group = "gamma edges";
+    for (d = 2; d <= 3; ++d) for (i = 0; i < 5; ++i) for (j = 0; j < 17; ++j) {
+        couette_gas g;
+        double a;
+        int sg = couette_gas_at_gamma(d, al[i], gs[j], &g), sa = couette_a_of_gamma(d, al[i], gs[j], &a);
+        if (sg != sa || (sg == COUETTE_OK && !(isfinite(g.a) && isfinite(g.eta) && isfinite(g.lambda) && isfinite(g.phi) &&
+                                               a == g.a)) ||
+            (sg != COUETTE_OK && sg != COUETTE_EDOMAIN && sg != COUETTE_ENOSOLUTION)) {
+            if (bad++ < 5) printf("   gas d=%d a22=%g gamma=%g: status %d/%d\n", d, al[i], gs[j], sg, sa);
+        }
+        for (m = 0; m < 3; ++m) for (k = 0; k < 3; ++k) for (l = 0; l < 3; ++l) {
+            couette_system s;
+            couette_impurity p;
+            int st;
+            s.d = d; s.alpha22 = al[i]; s.alpha12 = a12[m]; s.mu = mus[k]; s.omega = oms[l];
+            st = couette_impurity_at_gamma(&s, gs[j], &p);
+            ++n;
+            if (st == COUETTE_OK) {
+                ++nok;
+                if (!(isfinite(p.chi) && isfinite(p.eta1) && isfinite(p.N1) && isfinite(p.M1) && isfinite(p.lambda1) &&
+                      isfinite(p.phi1) && isfinite(p.P1xx) && isfinite(p.P1xy)) && bad++ < 5)
+                    printf("   impurity d=%d a22=%g a12=%g mu=%g om=%g gamma=%g: non-finite\n", d, al[i], a12[m], mus[k], oms[l], gs[j]);
+            } else if (st != COUETTE_EDOMAIN && st != COUETTE_ENOSOLUTION && st != COUETTE_EDIVERGE && bad++ < 5) {
+                printf("   impurity d=%d a22=%g a12=%g mu=%g om=%g gamma=%g: status %d\n", d, al[i], a12[m], mus[k], oms[l], gs[j], st);
+            }
+        }
+    }
+    CHECK(bad == 0 && nok > n / 3, "%d of %d states given by gamma at the edges wrong (%d solved)", bad, n, nok);
+}
+
 int main(int argc, char **argv)
 {
     int quick = argc > 1 && !strcmp(argv[1], "quick");
@@ -338,6 +379,7 @@ int main(int argc, char **argv)
     test_round_trips(quick ? 5000 : 100000);
     test_random_impurities(quick ? 200 : 2000);
     test_domain_edges(quick ? 7 : 1);
+    test_gamma_edges();
     printf("%d passed, %d failed\n", g_pass, g_fail);
     return g_fail != 0;
 }
