@@ -1653,13 +1653,19 @@ static int clash(const char *a, const char *b)
            !strcmp(na, nb);
 }
 
-/* whether out is one of the checkpoint files of base (R replicas: the manifest base
-   and base.<i>) */
+/* file i of the checkpoint base of R replicas: i = -1 the manifest (the single run's
+   file when R = 1), else base.<i>; malloc'd (0: out of memory) */
+static char *ckpt_file(const char *base, int i, int R)
+{
+    return i < 0 ? str_cat3(base, "", "") : rep_path(base, i, R);
+}
+
+/* whether out is one of the checkpoint files of base */
 static int clash_checkpoint(const char *out, const char *base, int R)
 {
-    int i, hit = clash(out, base);
-    for (i = 0; R > 1 && i < R && !hit; ++i) {
-        char *p = rep_path(base, i, R);
+    int i, hit = 0;
+    for (i = -1; i < (R > 1 ? R : 0) && !hit; ++i) {   /* the manifest, then base.<i> */
+        char *p = ckpt_file(base, i, R);
         hit = !p || clash(out, p);      /* (out of memory: refused, as if it clashed) */
         free(p);
     }
@@ -1674,18 +1680,19 @@ static int outputs_distinct(const options *o, int R, FILE *log)
 {
     const char *what[2 + MAX_SNAPSHOTS], *path[2 + MAX_SNAPSHOTS];
     struct stat so, st;
-    int n = 0, i, j, out_file = fstat(fileno(stdout), &so) == 0 && S_ISREG(so.st_mode);
+    int n = 0, nout, i, j, out_file = fstat(fileno(stdout), &so) == 0 && S_ISREG(so.st_mode);
     if (o->profiles) { what[n] = "--profiles"; path[n++] = o->profiles; }
     for (i = 0; i < o->nsnap; ++i) { what[n] = "--snapshot"; path[n++] = o->snap[i].path; }
-    if (o->ckpt) { what[n] = "--checkpoint"; path[n] = o->ckpt; }
+    nout = n;                          /* the outputs; then the checkpoint */
+    if (o->ckpt) { what[n] = "--checkpoint"; path[n++] = o->ckpt; }
     /* standard output redirected to one of them: the file would be replaced (renamed
        over) or rewritten under the summary, which would be lost */
-    for (i = 0; out_file && i < n + (o->ckpt != 0); ++i)
+    for (i = 0; out_file && i < n; ++i)
         if (stat(path[i], &st) == 0 && st.st_dev == so.st_dev && st.st_ino == so.st_ino) {
             say(log, "%s '%s' is also standard output; nothing run", what[i], path[i]);
             return 2;
         }
-    for (i = 0; i < n; ++i) {
+    for (i = 0; i < nout; ++i) {
         const char *other = 0;
         for (j = 0; j < i && !other; ++j)
             if (clash(path[i], path[j])) other = what[j];
@@ -1715,12 +1722,12 @@ static int checkpoints_apart(const options *o, int R, FILE *log)
     if (!o->ckpt || !o->resume || R < 2 || same_file(o->ckpt, o->resume)) return 0;
     if (!(in = malloc(sizeof *in * (size_t)(R + 1)))) { say(log, "out of memory"); return 1; }
     for (i = -1; i < R; ++i) {              /* the resumed set's files that exist */
-        char *p = i < 0 ? str_cat3(o->resume, "", "") : rep_path(o->resume, i, R);
+        char *p = ckpt_file(o->resume, i, R);
         if (p && stat(p, &in[m]) == 0 && S_ISREG(in[m].st_mode)) ++m;
         free(p);
     }
     for (i = -1; i < R && !st2; ++i) {
-        char *p = i < 0 ? str_cat3(o->ckpt, "", "") : rep_path(o->ckpt, i, R);
+        char *p = ckpt_file(o->ckpt, i, R);
         if (!p) { say(log, "out of memory"); st2 = 1; break; }
         if (stat(p, &st) == 0)
             for (j = 0; j < m && !st2; ++j)
