@@ -1781,7 +1781,8 @@ static couette_options couette__opts(const couette_options *o)
    below quad_tol times the integral of its absolute value.
    Error estimate after each halving, with d_L = |I_L - I_{L-1}| relative to int|f|:
    log err_L ~ (log d_L)^2 / log d_{L-1} (Bailey's rule for double-exponential
-   quadrature), never more than d_L; a floor 8 eps int|f| covers roundoff.
+   quadrature), never more than d_L; a floor 8 eps int|f| + DBL_MIN covers roundoff (the
+   second for integrals in the subnormal range, z >~ 1e104).
    --------------------------------------------------------------------------------- */
 #define COUETTE__XI_LO (-3.8)   /* = XI_LO of tests/gen_tables.py */
 #define COUETTE__H0 0.8
@@ -1799,6 +1800,7 @@ typedef struct {
    overlaps with the others'. The kernel argument r = |u|^{-1/2} = rs/c, with
    rs = 1/sqrt(2|y|), costs one division instead of a square root and a division. */
 #define COUETTE__BATCH 16
+#define COUETTE__C_IS_W 1e-290   /* z w/2 below which c(w) = w (couette__nodes) */
 static void couette__nodes(couette__quad *q, const double *w, const double *jac, int n, int with_l1)
 {
     double em[COUETTE__BATCH], ex[COUETTE__BATCH], cc[COUETTE__BATCH], u[COUETTE__BATCH];
@@ -1811,7 +1813,11 @@ static void couette__nodes(couette__quad *q, const double *w, const double *jac,
         ex[i] = COUETTE_EXP(-w[i]);
     }
     for (i = 0; i < n; ++i) {
-        double c = z > 0 ? m2z * em[i] : w[i], E = 1.0 + em[i];
+        /* c = (2/z)(1 - e^{-x}) = w (1 - e^{-x})/x with x = z w/2, which is w to
+           rounding for x < 1e-290. There -2/z times expm1(-x) would lose every digit
+           once expm1 is subnormal or 0 (z ~ 1e-300 at |y| ~ 1e100: no convergence) and
+           be -Inf * 0 = NaN when z itself is subnormal; above, it is kept as it was. */
+        double c = hz * w[i] < COUETTE__C_IS_W ? w[i] : m2z * em[i], E = 1.0 + em[i];
         cc[i] = c * c;
         u[i] = two_y * cc[i];
         e1[i] = ex[i] * E * E * jac[i];         /* e^{-(1+z) w} dw/dxi */
@@ -1926,7 +1932,9 @@ static int couette__integrals(double y, double z, const couette_options *op, cou
         for (i = 0; i < COUETTE__NINT; ++i) {
             double I = q.acc[i] * h, d = COUETTE_FABS(I - prev[i]);
             double l1 = q.l1[i] * COUETTE__H0;   /* int |f|, from the level-0 nodes */
-            double floor_ = 8.0 * DBL_EPSILON * l1, tol = floor_ + o.quad_tol * l1;
+            /* + DBL_MIN: an integral in the subnormal range (z >~ 1e104, where they go
+               as z^-(m+3)) has no relative digits to converge in; it is 0 to rounding */
+            double floor_ = 8.0 * DBL_EPSILON * l1 + DBL_MIN, tol = floor_ + o.quad_tol * l1;
             est[i] = d;
             if (converged && d > tol && d_prev[i] > d) {
                 /* Bailey's estimate for double-exponential rules:

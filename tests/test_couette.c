@@ -185,6 +185,58 @@ static void test_integrals(void)
                           near(I.Fhat[0][0] * ys[i] * (1.0 + zs[j]), -1.0, 1e-13, 0),
                       "y = %g, z = %g: status %d, F00 y (1+z) = %.17g", ys[i], zs[j], st, I.Fhat[0][0] * ys[i] * (1.0 + zs[j]));
             }
+    }
+    /* z -> 0+: the integrals are continuous in z, and for z below ~1e-290 equal to
+       z = 0's to rounding (the O(z) change is < 1e-288). c(w) = (2/z)(1 - e^{-zw/2}) had
+       been formed from expm1 for every z > 0: for a subnormal z that was -Inf * 0, NaN
+       integrals with COUETTE_OK, and at z ~ 1e-300 with |y| ~ 1e100 expm1 underflowed,
+       c lost every digit and the rule did not converge */
+    {
+        const double zs[] = {4.9406564584124654e-324, 1e-320, 1e-310, DBL_MIN, 1e-300, 1e-295, 1e-290, 1e-280};
+        const double ys[] = {COUETTE_Y_MAX, -COUETTE_Y_MAX, 1e100, -1e100, 1e20, -1e20, 1.0, -1.0, 1e-20, 0.0};
+        int i, j, k;
+        for (i = 0; i < NELEM(zs); ++i)
+            for (j = 0; j < NELEM(ys); ++j) {
+                couette_integrals I, O;
+                int st = couette_integrals_eval(ys[j], zs[i], 0, &I), same = 1;
+                couette_integrals_eval(ys[j], 0.0, 0, &O);
+                if (zs[i] <= 1e-300) {   /* every node's z w/2 < 1e-290: c = w, bitwise */
+                    for (k = 0; k < 3; ++k)
+                        same = same && I.Fhat[0][k] == O.Fhat[0][k] && I.Fhat[1][k] == O.Fhat[1][k] &&
+                               I.Fhat2[k] == O.Fhat2[k] && I.Q[k] == O.Q[k];
+                    same = same && I.GX == O.GX && I.GY == O.GY && I.Hhat == O.Hhat;
+                } else {                 /* expm1 at some nodes: equal within the errors */
+                    for (k = 0; k < 6; ++k)
+                        same = same && near(I.Fhat[k / 3][k % 3], O.Fhat[k / 3][k % 3], 1e-15,
+                                            4 * O.Fhat_err[k / 3][k % 3]);
+                    same = same && near(I.GX, O.GX, 1e-15, 4 * O.GX_err) && near(I.GY, O.GY, 1e-15, 4 * O.GY_err) &&
+                           near(I.Hhat, O.Hhat, 1e-15, 4 * O.Hhat_err) && isfinite(I.Q[0]) && isfinite(I.Q[2]);
+                }
+                CHECK(st == COUETTE_OK && same, "z = %g, y = %g: status %d, F00/y %.17g against z = 0's %.17g",
+                      zs[i], ys[j], st, I.Fhat[0][0], O.Fhat[0][0]);
+            }
+    }
+    /* z -> infinity (the impurity's zeta~ reaches ~1e150 in the chi search): the
+       integrals go as z^-(m+3) and enter the subnormal range past z ~ 1e104, where
+       the rule had not converged (z ~ 1e107: relative tolerances of a subnormal l1);
+       now COUETTE_OK with every output finite and (A2) met to rounding at y = 0 */
+    {
+        const double zs[] = {1e60, 1e100, 1e104, 1e106, 1e107, 1e110, 1e200, DBL_MAX};
+        const double ys[] = {0.0, 1.0, -1.0, 1e100, -1e100};
+        int i, j, k;
+        for (i = 0; i < NELEM(zs); ++i)
+            for (j = 0; j < NELEM(ys); ++j) {
+                couette_integrals I;
+                int st = couette_integrals_eval(ys[j], zs[i], 0, &I), fin = 1;
+                for (k = 0; k < 6; ++k) fin = fin && isfinite(I.Fhat[k / 3][k % 3]) && isfinite(I.Fhat_err[k / 3][k % 3]);
+                for (k = 0; k < 3; ++k) fin = fin && isfinite(I.Q[k]) && isfinite(I.Fhat2[k]);
+                fin = fin && isfinite(I.GX) && isfinite(I.GY) && isfinite(I.Hhat);
+                if (ys[j] == 0.0)
+                    for (k = 0; k < 3; ++k) fin = fin && near(I.Fhat[0][k], couette__fhat0(k, zs[i]), 1e-14, 4 * DBL_MIN);
+                CHECK(st == COUETTE_OK && fin, "z = %g, y = %g: status %d, F00/y %.17g", zs[i], ys[j], st, I.Fhat[0][0]);
+            }
+    }
+    {
         CHECK(couette_F(2, 0, 1, 0.1) != couette_F(2, 0, 1, 0.1), "bad k gives NaN");
         CHECK(couette_F(0, 3, 1, 0.1) != couette_F(0, 3, 1, 0.1), "bad m gives NaN");
         CHECK(couette_Ghat(4, 1, 0.1) != couette_Ghat(4, 1, 0.1), "bad d gives NaN");
