@@ -9,6 +9,9 @@ CXXFLAGS ?= $(CFLAGS)
 LDLIBS  := -lm
 WARN    := -Wall -Wextra -Werror -pedantic
 SAN     := -O1 -g -fno-omit-frame-pointer -fsanitize=address,undefined -fno-sanitize-recover=all
+# the sanitizer builds also refuse a float divided by zero or converted out of an int's
+# range (IEEE would give Inf or NaN, an index from it is undefined)
+SANFP   := -fsanitize=float-divide-by-zero,float-cast-overflow
 B       := build
 # The programs are built for this CPU where the compiler takes -march=native (the
 # stepper's AVX2/AVX-512 loops; results bitwise those of a portable build, which
@@ -58,12 +61,12 @@ $(B)/test_c99: tests/test_couette.c $(HDR) $(TESTHDR) | $(B)
 $(B)/test_c11: tests/test_couette.c $(HDR) $(TESTHDR) | $(B)
 	$(CC) $(CFLAGS) -std=c11 $(WARN) -o $@ $< $(LDLIBS)
 $(B)/test_sanitize: tests/test_couette.c $(HDR) $(TESTHDR) | $(B)
-	$(CC) $(SAN) -std=c99 $(WARN) -o $@ $< $(LDLIBS)
+	$(CC) $(SAN) $(SANFP) -std=c99 $(WARN) -o $@ $< $(LDLIBS)
 # the root finders on their whole domain (1e5 round trips; the sanitizer build runs 5e3)
 $(B)/test_solver: tests/test_solver.c tests/solver_data.h tests/check.h $(HDR) | $(B)
 	$(CC) $(CFLAGS) -std=c99 $(WARN) -o $@ $< $(LDLIBS)
 $(B)/test_solver_sanitize: tests/test_solver.c tests/solver_data.h tests/check.h $(HDR) | $(B)
-	$(CC) $(SAN) -O2 -std=c99 $(WARN) -o $@ $< $(LDLIBS)
+	$(CC) $(SAN) $(SANFP) -O2 -std=c99 $(WARN) -o $@ $< $(LDLIBS)
 $(B)/test_solver_sanitize_quick: $(B)/test_solver_sanitize
 	printf '#!/bin/sh\nexec %s quick\n' "$$(pwd)/$<" > $@ && chmod +x $@
 $(B)/test_link: tests/link_a.c tests/link_b.c $(HDR) | $(B)
@@ -129,7 +132,7 @@ $(B)/test_dsmc: tests/test_dsmc.c tests/check.h $(HDR) $(DHDR) | $(B)
 $(B)/test_dsmc_c11: tests/test_dsmc.c tests/check.h $(HDR) $(DHDR) | $(B)
 	$(CC) $(CFLAGS) -std=c11 $(WARN) -o $@ $< $(LDLIBS)
 $(B)/test_dsmc_sanitize: tests/test_dsmc.c tests/check.h $(HDR) $(DHDR) | $(B)
-	$(CC) $(SAN) -O2 -std=c99 $(WARN) -o $@ $< $(LDLIBS)
+	$(CC) $(SAN) $(SANFP) -O2 -std=c99 $(WARN) -o $@ $< $(LDLIBS)
 # what the relaxations conserve under each COUETTE_DSMC_PAYBACK (3; 2; 0, the default)
 $(B)/test_payback: tests/test_payback.c tests/check.h $(DHDR) | $(B)
 	$(CC) $(CFLAGS) -std=c99 $(WARN) -DCOUETTE_DSMC_PAYBACK=3 -o $@ $< $(LDLIBS)
@@ -139,13 +142,13 @@ $(B)/test_payback_none: tests/test_payback.c tests/check.h $(DHDR) | $(B)
 	$(CC) $(CFLAGS) -std=c11 $(WARN) -o $@ $< $(LDLIBS)
 # hostile checkpoints: targeted and random corruptions must be refused, never crash
 $(B)/fuzz_checkpoint: tests/fuzz_checkpoint.c tests/check.h tests/particles_ok.h $(DHDR) | $(B)
-	$(CC) $(SAN) -std=c99 $(WARN) -o $@ $< $(LDLIBS)
+	$(CC) $(SAN) $(SANFP) -std=c99 $(WARN) -o $@ $< $(LDLIBS)
 # the threads of couette-sim under ThreadSanitizer (tests/test_scale.sh runs a set and a sweep)
 $(B)/couette-sim-tsan: examples/simulate.c $(HDR) $(DHDR) | $(B)
 	$(CC) -O1 -g -fsanitize=thread -std=c99 $(WARN) -pthread -o $@ $< $(LDLIBS)
 # hostile points files: the --sweep line parser (examples/simulate.c without its main)
 $(B)/fuzz_points: tests/fuzz_points.c tests/points_ok.h examples/simulate.c $(HDR) $(DHDR) | $(B)
-	$(CC) $(SAN) -fsanitize=float-cast-overflow -std=c99 $(WARN) -pthread -o $@ $< $(LDLIBS)
+	$(CC) $(SAN) $(SANFP) -std=c99 $(WARN) -pthread -o $@ $< $(LDLIBS)
 $(B)/test_dsmc_c11_quick: $(B)/test_dsmc_c11
 	printf '#!/bin/sh\nexec %s quick\n' "$$(pwd)/$<" > $@ && chmod +x $@
 $(B)/test_dsmc_sanitize_quick: $(B)/test_dsmc_sanitize

@@ -366,8 +366,16 @@ static void test_targets(void)
         CHECK(couette_dsmc_checkpoint_check(img, ck, 0, 0, msg, sizeof msg) == COUETTE_DSMC_EINVAL && strstr(msg, "header valid"),
               "no memory: '%s'", msg);
         CHECK(couette_dsmc_checkpoint_load(img, ck, mem, B->memsize, 0, 0, 0) == COUETTE_DSMC_EINVAL, "no handle");
-        CHECK(couette_dsmc_checkpoint_check(img, ck, img, ck, msg, sizeof msg) == COUETTE_DSMC_EINVAL && strstr(msg, "overlap"),
-              "in place: '%s'", msg);
+        {   /* memory large enough wherever malloc puts it (ck alone had been enough
+               only at ASan's alignment: elsewhere ENOMEM came first), holding the image */
+            unsigned char *both = malloc(ck + B->memsize);
+            memcpy(both, img, ck);
+            CHECK(couette_dsmc_checkpoint_check(both, ck, both, ck + B->memsize, msg, sizeof msg) == COUETTE_DSMC_EINVAL &&
+                      strstr(msg, "overlap"), "in place: '%s'", msg);
+            CHECK(couette_dsmc_checkpoint_check(both, ck, both + ck - 1, B->memsize, msg, sizeof msg) == COUETTE_DSMC_EINVAL &&
+                      strstr(msg, "overlap"), "memory from the image's last byte: '%s'", msg);
+            free(both);
+        }
         CHECK(couette_dsmc_checkpoint_check(0, ck, mem, B->memsize, msg, sizeof msg) == COUETTE_DSMC_EFORMAT, "NULL image");
         CHECK(couette_dsmc_checkpoint_check(img, ck, mem, B->memsize, msg, sizeof msg) == COUETTE_DSMC_OK && msg[0] == '\0' &&
               couette_dsmc_checkpoint_load(img, ck, mem, B->memsize, 0, 0, &sim) == COUETTE_DSMC_OK && sim == state_in(mem),

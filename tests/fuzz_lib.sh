@@ -35,7 +35,8 @@ build() {
     mkdir -p "$1/seeds/checkpoint" "$1/seeds/points" "$1/seeds/options" "$1/seeds/manifest" "$1/seeds/blocks"
     $FUZZCC -O1 -std=c99 -DFUZZ_MAKE_SEEDS -pthread -o "$1/seeds-gen" tests/fuzz_lib.c -lm || return 1
     "$1/seeds-gen" "$1/seeds" || return 1
-    $FUZZCC -O1 -g -std=c99 -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined \
+    $FUZZCC -O1 -g -std=c99 -fsanitize=fuzzer,address,undefined,float-divide-by-zero,float-cast-overflow \
+        -fno-sanitize-recover=undefined,float-divide-by-zero,float-cast-overflow \
         -pthread -o "$1/fuzz" tests/fuzz_lib.c -lm || return 1
 }
 

@@ -5,7 +5,8 @@
    (tests/gen_solver_ref.py) where it is ill-conditioned, and the temperature ratio of
    (n9) wherever it exists, with COUETTE_EDIVERGE exactly where it has no root.
    `test_solver quick` runs fewer round trips and edge points (sanitizer build); the
-   domain's edges by a and by gamma (test_domain_edges, test_gamma_edges). Closes with
+   domain's edges by a and by gamma (test_domain_edges, test_gamma_edges), and any
+   arguments at all (test_any_arguments). Closes with
    "N passed, N failed". */
 #define COUETTE_IMPLEMENTATION
 #include "../couette.h"
@@ -32,7 +33,7 @@ static int same_a(int d, double alpha, double gamma, double a, double *rel)
 {
     double b, ath = couette_a_threshold(d, alpha);
     if (couette_a_of_gamma(d, alpha, gamma, &b) != COUETTE_OK) { *rel = HUGE_VAL; return 0; }
-    *rel = fabs(b - a) / a;
+    *rel = a > 0 ? fabs(b - a) / a : fabs(b);
     return fabs(b * b - a * a) <= 2e-12 * a * a + 16.0 * DBL_EPSILON * ath * ath;
 }
 
@@ -370,6 +371,100 @@ static void test_gamma_edges(void)
     CHECK(bad == 0 && nok > n / 3, "%d of %d states given by gamma at the edges wrong (%d solved)", bad, n, nok);
 }
 
+/* Any arguments at all (random bit patterns, NaN, +-Inf, signed zeros, subnormals,
+   DBL_MAX, values next to 1, the documented bounds, bad d, any options): every call
+   returns one of the five documented statuses, every COUETTE_OK has finite outputs,
+   and with the default options none reports COUETTE_ENOCONVERGE (the budget is
+   sized for the whole domain). The integrals likewise, erfcx/dawson NaN only for NaN.
+   The grids above probe edges chosen by hand; this probes the combinations between. */
+static double any_double(void)
+{
+    static const double v[] = {0.0, -0.0, 4.9406564584124654e-324, 1e-310, DBL_MIN, 1e-300, 1e-150, 1e-20, 1e-8,
+                               1e-4, 1e-3, 0.01, 0.1, 0.5, 1.0 - DBL_EPSILON, 1.0, 1.0 + DBL_EPSILON, 2.0, 10.0, 1e3,
+                               1e4, 1.0000001e4, 1e5, 1e20, COUETTE_Y_MAX, 1e300, DBL_MAX, -1e-300, -0.5, -1.0, -1e300};
+    unsigned long long u;
+    double x;
+    switch ((int)(urand() * 6)) {
+    case 0: u = (unsigned long long)(urand() * 4294967296.0) << 32 | (unsigned long long)(urand() * 4294967296.0);
+            memcpy(&x, &u, sizeof x); return x;
+    case 1: return urand() < 0.5 ? NAN : (urand() < 0.5 ? HUGE_VAL : -HUGE_VAL);
+    case 2: return urand();
+    case 3: return pow(10.0, -10.0 + 20.0 * urand());
+    default: return v[(int)(urand() * NELEM(v))];
+    }
+}
+
+static int all_finite(const double *v, int n)
+{
+    int i;
+    for (i = 0; i < n; ++i) if (!isfinite(v[i])) return 0;
+    return 1;
+}
+
+static int gas_finite(const couette_gas *g)
+{
+    const double v[] = {g->a, g->gamma, g->a_th, g->Pxx, g->Pyy, g->Pzz, g->Pxy, g->eta, g->lambda, g->phi, g->zeta};
+    return all_finite(v, NELEM(v));
+}
+
+static int impurity_finite(const couette_impurity *p)
+{
+    const double v[] = {p->chi, p->eta1, p->N1, p->M1, p->lambda1, p->phi1, p->P1xx, p->P1yy, p->P1zz, p->P1xy,
+                        p->T12_T1, p->nu1_nu2, p->zeta_t, p->a_t, p->gamma_t};
+    return all_finite(v, NELEM(v)) && gas_finite(&p->gas);
+}
+
+static void test_any_arguments(int n)
+{
+    int t, bad = 0, cnt[5] = {0, 0, 0, 0, 0};
+    g_group = "any arguments";
+    for (t = 0; t < n; ++t) {
+        couette_system s;
+        couette_options o;
+        couette_impurity p;
+        couette_gas g;
+        const couette_options *op = urand() < 0.3 ? &o : 0;
+        int which = (int)(urand() * 5), st, fin = 1;
+        double x = any_double(), gam = (urand() < 0.5 ? -1 : 1) * any_double();
+        s.d = urand() < 0.9 ? 2 + (urand() < 0.5) : (int)(urand() * 9) - 4;
+        if (urand() < 0.5) {   /* mostly valid systems, so that the solvers run */
+            s.alpha22 = urand(); s.alpha12 = urand();
+            s.mu = pow(10.0, -4.0 + 8.0 * urand()); s.omega = pow(10.0, -3.0 + 6.0 * urand());
+        } else {
+            s.alpha22 = any_double(); s.alpha12 = any_double(); s.mu = any_double(); s.omega = any_double();
+        }
+        o.quad_tol = any_double(); o.root_tol = any_double();
+        o.max_iter = (int)(urand() * 300) - 5; o.max_levels = (int)(urand() * 14) - 2;
+        if (which == 0) { st = couette_impurity_solve_opt(&s, x, op, &p); fin = st || impurity_finite(&p); }
+        else if (which == 1) { st = couette_impurity_at_gamma_opt(&s, gam, op, &p); fin = st || impurity_finite(&p); }
+        else if (which == 2) { st = couette_gas_solve_opt(s.d, s.alpha22, x, op, &g); fin = st || gas_finite(&g); }
+        else if (which == 3) { st = couette_gas_at_gamma_opt(s.d, s.alpha22, gam, op, &g); fin = st || gas_finite(&g); }
+        else {
+            couette_integrals I;
+            double v[15];
+            int k;
+            st = couette_integrals_eval(gam, x, op, &I);
+            for (k = 0; k < 3; ++k) { v[k] = I.Fhat[0][k]; v[3 + k] = I.Fhat[1][k]; v[6 + k] = I.Fhat2[k]; v[9 + k] = I.Q[k]; }
+            v[12] = I.GX; v[13] = I.GY; v[14] = I.Hhat;
+            fin = st || all_finite(v, 15);
+            fin = fin && (isnan(couette_erfcx(x)) == isnan(x)) && (isnan(couette_dawson(gam)) == isnan(gam));
+        }
+        if (st > 0 || st < COUETTE_EDIVERGE || !fin || (!op && st == COUETTE_ENOCONVERGE)) {
+            if (bad++ < 5)
+                printf("   call %d: status %d, finite %d: d=%d a22=%.17g a12=%.17g mu=%.17g om=%.17g x=%.17g gamma=%.17g%s\n",
+                       which, st, fin, s.d, s.alpha22, s.alpha12, s.mu, s.omega, x, gam, op ? " (options)" : "");
+        } else {
+            cnt[-st]++;
+        }
+    }
+    CHECK(bad == 0, "%d of %d calls with any arguments: an unknown status, non-finite outputs with COUETTE_OK, or "
+                    "COUETTE_ENOCONVERGE with the default options", bad, n);
+    CHECK(cnt[0] > n / 20 && cnt[1] > n / 4 && cnt[2] > 0, "the calls reach roots (%d), EDOMAIN (%d), ENOSOLUTION (%d)",
+          cnt[0], cnt[1], cnt[2]);
+    printf("   %d calls with any arguments: %d OK, %d EDOMAIN, %d ENOSOLUTION, %d ENOCONVERGE (options), %d EDIVERGE\n", n,
+           cnt[0], cnt[1], cnt[2], cnt[3], cnt[4]);
+}
+
 int main(int argc, char **argv)
 {
     int quick = argc > 1 && !strcmp(argv[1], "quick");
@@ -380,6 +475,7 @@ int main(int argc, char **argv)
     test_random_impurities(quick ? 200 : 2000);
     test_domain_edges(quick ? 7 : 1);
     test_gamma_edges();
+    test_any_arguments(quick ? 50000 : 1000000);
     printf("%d passed, %d failed\n", g_pass, g_fail);
     return g_fail != 0;
 }
