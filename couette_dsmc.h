@@ -150,8 +150,8 @@ typedef struct {
     int model;             /* COUETTE_DSMC_KINETIC (the paper's model) or COUETTE_DSMC_BOLTZMANN */
     int boundary;          /* COUETTE_DSMC_WALLS, or COUETTE_DSMC_PERIODIC (no walls, U = 0) */
     double alpha22, alpha12, mu, omega;   /* as in couette.h */
-    double L;              /* wall separation, in l-bar */
-    double U;              /* wall velocity difference, in v0 (walls at +-U/2) */
+    double L;              /* wall separation, in l-bar, in [1e-6, 1e9] */
+    double U;              /* wall velocity difference, in v0 (walls at +-U/2), <= 1e6 */
     long N2, N1;           /* simulated particles of the gas and of the impurity */
     int layers;            /* M; dy = L/M */
     double dt;             /* time step, in tau-bar */
@@ -693,8 +693,12 @@ COUETTE_DSMC_DEF int couette_dsmc_config_check(const couette_dsmc_config *c, cha
     if (!(c->alpha12 > 0 && c->alpha12 <= 1)) return couette_dsmc__fail(msg, len, "alpha12 must be in (0, 1]");
     if (!(c->mu >= 1e-4 && c->mu <= 1e4)) return couette_dsmc__fail(msg, len, "mu must be in [1e-4, 1e4]");
     if (!(c->omega >= 1e-3 && c->omega <= 1e3)) return couette_dsmc__fail(msg, len, "omega must be in [1e-3, 1e3]");
-    if (!(c->L > 0 && COUETTE_DSMC__FINITE(c->L))) return couette_dsmc__fail(msg, len, "L must be positive and finite");
-    if (!(c->U >= 0 && COUETTE_DSMC__FINITE(c->U))) return couette_dsmc__fail(msg, len, "U must be >= 0 and finite");
+    /* bounds far beyond any flow, within which no product of the step overflows or
+       underflows: an L near DBL_MAX had overflowed U y (start_sheared) and the layer
+       index, a layer width below DBL_MIN made 1/dy infinite; either read the layer
+       arrays out of bounds */
+    if (!(c->L >= 1e-6 && c->L <= 1e9)) return couette_dsmc__fail(msg, len, "L must be in [1e-6, 1e9]");
+    if (!(c->U >= 0 && c->U <= 1e6)) return couette_dsmc__fail(msg, len, "U must be in [0, 1e6]");
     if (c->boundary == COUETTE_DSMC_PERIODIC && c->U != 0)
         return couette_dsmc__fail(msg, len, "periodic boundaries need U = 0");
     if (c->N2 < 1) return couette_dsmc__fail(msg, len, "N2 must be >= 1");
@@ -2590,6 +2594,10 @@ static int couette_dsmc__bulk_values(const couette_dsmc__src *s, double frac, do
     double sum[32];
     double amin = 1e300, amax = -1e300, gmin = 1e300, gmax = -1e300, pmin = 1e300, pmax = -1e300;
     double p1min = 1e300, p1max = -1e300;
+    /* a bulk layer without pressure (a lone particle at every sample: T = 0) leaves the
+       quantities that divide by it undefined, the gas's eta (cold2) or the impurity's
+       (cold1); they had come out as 0/0 = NaN */
+    int cold1 = 0, cold2 = 0;
     for (k = 0; k < COUETTE_DSMC__NQ; ++k) { v[k] = 0; ok[k] = 0; }
     for (k = 0; k < 32; ++k) sum[k] = 0;
     for (k = 0; k < 30; ++k) { Nu[k / 6][k % 6] = 0; Nt[k / 6][k % 6] = 0; }
@@ -2628,11 +2636,13 @@ static int couette_dsmc__bulk_values(const couette_dsmc__src *s, double frac, do
                 if (al > amax) amax = al;
                 if (gl < gmin) gmin = gl;
                 if (gl > gmax) gmax = gl;
-                sum[3] += -L.P2xy / L.p2;                    /* eta a: P2xy = -eta p2 a (III.n4) */
+                if (L.p2 > 0) sum[3] += -L.P2xy / L.p2;      /* eta a: P2xy = -eta p2 a (III.n4) */
+                else cold2 = 1;
                 sum[4] += L.q2x * g2; sum[5] += L.q2y * g2; sum[6] += g2 * g2;
                 if (L.p2 < pmin) pmin = L.p2;
                 if (L.p2 > pmax) pmax = L.p2;
-                if (with1) {
+                if (with1 && !(L.n1 * L.T1 > 0 && L.n1 * L.T2 > 0 && L.nu1 > 0 && L.nu2 > 0 && L.n2 > 0)) cold1 = 1;
+                else if (with1) {
                     double p1 = L.n1 * L.T1, n1T2 = L.n1 * L.T2;
                     /* (III.28): q1 = -lambda1 (d+2)/2 n1 T2/(m1 nu1) dT2/dy, q1x = phi1 (same) */
                     double g1 = 0.5 * (d + 2) * n1T2 / (c->mu * L.nu1) * L.nu2 * dT;
@@ -2685,13 +2695,13 @@ static int couette_dsmc__bulk_values(const couette_dsmc__src *s, double frac, do
         v[COUETTE_DSMC__GAMMA] = sum[1] / nb; ok[COUETTE_DSMC__GAMMA] = 1;
         v[COUETTE_DSMC__ASPREAD] = 0.5 * (amax - amin); ok[COUETTE_DSMC__ASPREAD] = 1;
         v[COUETTE_DSMC__GSPREAD] = 0.5 * (gmax - gmin); ok[COUETTE_DSMC__GSPREAD] = 1;
-        v[COUETTE_DSMC__PSPREAD] = 0.5 * (pmax - pmin) / pm; ok[COUETTE_DSMC__PSPREAD] = 1;
-        if (a != 0) { v[COUETTE_DSMC__ETA] = sum[3] / nb / a; ok[COUETTE_DSMC__ETA] = 1; }
+        if (pm > 0) { v[COUETTE_DSMC__PSPREAD] = 0.5 * (pmax - pmin) / pm; ok[COUETTE_DSMC__PSPREAD] = 1; }
+        if (a != 0 && !cold2) { v[COUETTE_DSMC__ETA] = sum[3] / nb / a; ok[COUETTE_DSMC__ETA] = 1; }
         if (sum[6] > 0) {
             v[COUETTE_DSMC__LAMBDA] = -sum[5] / sum[6]; ok[COUETTE_DSMC__LAMBDA] = 1;
             v[COUETTE_DSMC__PHI] = sum[4] / sum[6]; ok[COUETTE_DSMC__PHI] = 1;
         }
-        if (with1) {
+        if (with1 && !cold1) {
             v[COUETTE_DSMC__CHI] = sum[7] / nb; ok[COUETTE_DSMC__CHI] = 1;
             v[COUETTE_DSMC__N1N2] = sum[8] / nb; ok[COUETTE_DSMC__N1N2] = 1;
             v[COUETTE_DSMC__P1SPREAD] = 0.5 * (p1max - p1min) / (sum[16] / nb); ok[COUETTE_DSMC__P1SPREAD] = 1;

@@ -9,6 +9,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <float.h>
 
 #include "check.h"
 
@@ -77,6 +78,22 @@ static void test_config(void)
     BAD(L, NAN, "L NaN");
     BAD(U, HUGE_VAL, "U Inf");
     BAD(U, -1.0, "U < 0");
+    /* the bounds within which the step neither overflows nor underflows: L = DBL_MAX
+       and a layer width below DBL_MIN (periodic, or walls with a tiny dt) had crashed */
+    BAD(L, DBL_MAX, "L = DBL_MAX");
+    BAD(L, 1.0000001e9, "L > 1e9");
+    BAD(L, 0.99e-6, "L < 1e-6");
+    BAD(U, 1.0000001e6, "U > 1e6");
+    b = c; b.boundary = COUETTE_DSMC_PERIODIC; b.U = 0; b.L = 1e-310;
+    CHECK(couette_dsmc_config_check(&b, msg, sizeof msg) == COUETTE_DSMC_EINVAL && strstr(msg, "L must"),
+          "periodic, L = 1e-310 accepted: %s", msg);
+    b = c; b.L = 1e-300; b.dt = 1e-310; b.t_transient = 0; b.t_average = 1e-297;   /* 1e13 steps */
+    CHECK(couette_dsmc_config_check(&b, msg, sizeof msg) == COUETTE_DSMC_EINVAL && strstr(msg, "L must"),
+          "walls, L = 1e-300 with dt = 1e-310 accepted: %s", msg);
+    b = c; b.L = 1e9; b.U = 1e6; b.layers = 1000;
+    CHECK(couette_dsmc_config_check(&b, msg, sizeof msg) == COUETTE_DSMC_OK, "L = 1e9, U = 1e6 refused: %s", msg);
+    b = c; b.L = 1e-6; b.dt = 1e-9; b.boundary = COUETTE_DSMC_PERIODIC; b.U = 0; b.layers = 1000;
+    CHECK(couette_dsmc_config_check(&b, msg, sizeof msg) == COUETTE_DSMC_OK, "periodic L = 1e-6 refused: %s", msg);
     BAD(dt, 0.1, "dt too large (nu dt)");
     BAD(dt, NAN, "dt NaN");
     BAD(alpha22, 0.0, "alpha22 = 0");
@@ -117,6 +134,104 @@ static void test_config(void)
         CHECK(!bad && couette_dsmc_strerror(99) != 0 && !strcmp(couette_dsmc_strerror(-5), couette_dsmc_strerror(99)),
               "strerror (%d clashes; unknown: '%s')", bad, couette_dsmc_strerror(99));
     }
+}
+
+/* Any configuration that config_check accepts runs: the default one with small N and
+   one to four fields set to extreme values (signed zeros, subnormals, DBL_MAX, values
+   next to the bounds, log-uniform ones), each accepted configuration initialised,
+   advanced to its end (at most ~300 steps) and measured: no crash, every particle
+   finite and between the walls, every measured estimate finite. It had found
+   L = DBL_MAX and layer widths below DBL_MIN accepted and crashing (out-of-range layer
+   indices). */
+static unsigned long long g_any = 0x2545f4914f6cdd1dULL;
+static double any_u(void)
+{
+    g_any ^= g_any << 13; g_any ^= g_any >> 7; g_any ^= g_any << 17;
+    return (double)(g_any >> 11) / 9007199254740992.0;
+}
+
+static double any_value(void)
+{
+    static const double v[] = {0.0, -0.0, 4.9406564584124654e-324, 1e-310, DBL_MIN, 1e-300, 1e-150, 1e-20, 1e-9,
+                               0.99e-6, 1e-6, 1e-4, 1e-3, 0.01, 0.05, 0.0500001, 0.1, 0.5, 1.0 - DBL_EPSILON, 1.0,
+                               2.0, 10.0, 1e3, 1e4, 1.0000001e4, 1e6, 1.0000001e6, 1e9, 1.0000001e9, 1e20, 1e300,
+                               DBL_MAX, -1.0, HUGE_VAL};
+    int k = (int)(any_u() * 4);
+    if (k == 0) return pow(10.0, -12.0 + 30.0 * any_u());
+    if (k == 1) return any_u();
+    return v[(int)(any_u() * (sizeof v / sizeof *v))];
+}
+
+static void test_any_config(int n)
+{
+    int t, tried = 0, accepted = 0, bad = 0;
+    g_group = "any configuration";
+    for (t = 0; t < n; ++t) {
+        couette_dsmc_config c;
+        couette_dsmc *s;
+        void *mem;
+        int m, nm = 1 + (int)(any_u() * 4), ok = 1, st, sp;
+        couette_dsmc_config_default(&c);
+        c.N1 = (long)(any_u() * 200); c.N2 = 1 + (long)(any_u() * 200);
+        c.layers = 1 + (int)(any_u() * 40);
+        if (any_u() < 0.1) c.layers = 1 + (int)(any_u() * 20000);
+        c.t_transient = 0.1; c.t_average = 0.2; c.batches = 1 + (int)(any_u() * 5); c.sample_every = 1 + (int)(any_u() * 4);
+        if (any_u() < 0.3) c.model = COUETTE_DSMC_BOLTZMANN;
+        for (m = 0; m < nm; ++m) switch ((int)(any_u() * 12)) {
+            case 0: c.L = any_value(); break;
+            case 1: c.U = any_value(); break;
+            case 2: c.dt = any_value(); break;
+            case 3: c.mu = any_value(); break;
+            case 4: c.omega = any_value(); break;
+            case 5: c.alpha22 = any_value(); break;
+            case 6: c.alpha12 = any_value(); break;
+            case 7: c.t_transient = any_value(); break;
+            case 8: c.t_average = any_value(); break;
+            case 9: c.d = 2 + (any_u() < 0.5); break;
+            case 10: c.boundary = COUETTE_DSMC_PERIODIC; c.U = 0; break;
+            default: c.start_sheared = 1; break;
+        }
+        ++tried;
+        if (couette_dsmc_config_check(&c, 0, 0) != COUETTE_DSMC_OK) {
+            if (couette_dsmc_memory_size(&c) != 0 && bad++ < 5) printf("   refused, but with a memory size\n");
+            continue;
+        }
+        /* the run kept short: at most ~300 steps, memory at most 64 MiB */
+        if ((c.t_transient + c.t_average) / c.dt > 300) { c.t_transient = 0; c.t_average = 290 * c.dt; }
+        if (couette_dsmc_config_check(&c, 0, 0) != COUETTE_DSMC_OK || couette_dsmc_memory_size(&c) > ((size_t)64 << 20))
+            continue;
+        ++accepted;
+        s = make(&c, &mem);
+        if (!s) { if (bad++ < 5) printf("   accepted, but init failed\n"); continue; }
+        run_all(s);
+        for (sp = 1; sp <= 2; ++sp) {
+            couette_dsmc_particles p;
+            long k;
+            couette_dsmc_get_particles(s, sp, &p);
+            for (k = 0; k < p.n; ++k)
+                ok = ok && isfinite(p.vx[k]) && isfinite(p.vy[k]) && isfinite(p.vz[k]) && fabs(p.y[k]) <= 0.5 * c.L;
+        }
+        {
+            couette_dsmc_bulk b;
+            st = couette_dsmc_measure(s, 1.0, &b);
+            if (st == COUETTE_DSMC_OK) {
+                const couette_dsmc_estimate *e[] = {&b.a, &b.gamma, &b.chi, &b.n1_n2, &b.u1_minus_u2, &b.eta1, &b.N1,
+                                                    &b.M1, &b.lambda1, &b.phi1, &b.eta, &b.lambda, &b.phi, &b.a_spread,
+                                                    &b.gamma_spread, &b.p2_spread, &b.p1_spread};
+                for (m = 0; m < 17; ++m) ok = ok && (!e[m]->ok || (isfinite(e[m]->value) && isfinite(e[m]->err)));
+            } else {
+                ok = ok && (st == COUETTE_DSMC_EINVAL || st == COUETTE_DSMC_ESTATE);
+            }
+        }
+        if (!ok && bad++ < 5)
+            printf("   d=%d model=%d boundary=%d a22=%.17g a12=%.17g mu=%.17g om=%.17g L=%.17g U=%.17g dt=%.17g "
+                   "N=%ld/%ld M=%d: non-finite or outside\n", c.d, c.model, c.boundary, c.alpha22, c.alpha12, c.mu,
+                   c.omega, c.L, c.U, c.dt, c.N1, c.N2, c.layers);
+        free(mem);
+    }
+    CHECK(bad == 0, "%d of %d configurations (%d accepted) failed", bad, tried, accepted);
+    CHECK(accepted > tried / 4, "only %d of %d configurations accepted", accepted, tried);
+    printf("   %d configurations with extreme fields: %d accepted and run\n", tried, accepted);
 }
 
 static void test_walls(void)
@@ -1538,6 +1653,7 @@ int main(int argc, char **argv)
 {
     g_quick = argc > 1 && !strcmp(argv[1], "quick");
     test_config();
+    test_any_config(g_quick ? 300 : 2000);
     test_walls();
     test_equilibrium();
     test_instant();
