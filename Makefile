@@ -56,6 +56,25 @@ TESTS := $(B)/test_c99 $(B)/test_c11 $(B)/test_sanitize $(B)/test_solver $(B)/te
          $(B)/fuzz_checkpoint $(B)/fuzz_points $(B)/test_manifest tests/fuzz_lib.sh tests/cppcheck.sh tests/test_cli.sh tests/test_cli_faults.sh tests/test_scale.sh \
          tests/test_overrides.sh tests/test_coefficients.sh tests/test_readme.sh
 
+# 32-bit builds (i686 with SSE2 arithmetic; x87's excess precision would break the
+# bitwise checks), where the compiler has them (Debian: gcc-multilib): size_t of 32
+# bits, where a block size had wrapped around
+M32     := -m32 -msse2 -mfpmath=sse
+HAVE_M32 ?= $(shell printf 'int main(void){return 0;}\n' | $(CC) $(M32) -x c -o /dev/null - -lm >/dev/null 2>&1 && echo 1)
+ifeq ($(HAVE_M32),1)
+TESTS += $(B)/test_c99_m32 $(B)/test_solver_m32_quick $(B)/test_dsmc_m32_quick
+endif
+$(B)/test_c99_m32: tests/test_couette.c $(HDR) $(TESTHDR) | $(B)
+	$(CC) $(CFLAGS) $(M32) -std=c99 $(WARN) -o $@ $< $(LDLIBS)
+$(B)/test_solver_m32: tests/test_solver.c tests/solver_data.h tests/check.h $(HDR) | $(B)
+	$(CC) $(CFLAGS) $(M32) -std=c99 $(WARN) -o $@ $< $(LDLIBS)
+$(B)/test_dsmc_m32: tests/test_dsmc.c tests/check.h $(HDR) $(DHDR) | $(B)
+	$(CC) $(CFLAGS) $(M32) -std=c99 $(WARN) -o $@ $< $(LDLIBS)
+$(B)/test_solver_m32_quick: $(B)/test_solver_m32
+	printf '#!/bin/sh\nexec %s quick\n' "$$(pwd)/$<" > $@ && chmod +x $@
+$(B)/test_dsmc_m32_quick: $(B)/test_dsmc_m32
+	printf '#!/bin/sh\nexec %s quick\n' "$$(pwd)/$<" > $@ && chmod +x $@
+
 $(B)/test_c99: tests/test_couette.c $(HDR) $(TESTHDR) | $(B)
 	$(CC) $(CFLAGS) -std=c99 $(WARN) -o $@ $< $(LDLIBS)
 $(B)/test_c11: tests/test_couette.c $(HDR) $(TESTHDR) | $(B)
@@ -173,6 +192,7 @@ $(B)/fuzz_lib_syntax.ok: tests/fuzz_lib.c tests/particles_ok.h tests/points_ok.h
 
 # tests/test_scale.sh runs the MPI build too: make test needs mpicc (CI installs it)
 test: $(B)/cpp_syntax.ok $(B)/bench_syntax.ok $(B)/fuzz_lib_syntax.ok $(B)/test_overrides $(B)/test_overrides_clang $(B)/coefficients $(TESTS) $(B)/couette-sim $(B)/couette-sim-mpi $(B)/couette-sim-tsan
+	@[ "$(HAVE_M32)" = 1 ] || echo "make test: $(CC) cannot build 32-bit programs ($(M32); Debian: gcc-multilib): the 32-bit builds are skipped"
 	@sh tests/run_all.sh $(TESTS)
 
 # ---- the paper's figures (gnuplot-nox; FIGURES_QUICK=1 for the few-minute version) ----

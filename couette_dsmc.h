@@ -678,6 +678,8 @@ static int couette_dsmc__fail(char *msg, size_t len, const char *text)
     return COUETTE_DSMC_EINVAL;
 }
 
+static size_t couette_dsmc__layout(const couette_dsmc_config *c, couette_dsmc *s);
+
 COUETTE_DSMC_DEF int couette_dsmc_config_check(const couette_dsmc_config *c, char *msg, size_t len)
 {
     double vmax, mmin;
@@ -725,12 +727,26 @@ COUETTE_DSMC_DEF int couette_dsmc_config_check(const couette_dsmc_config *c, cha
     if (c->batches < 1 || c->batches > 64) return couette_dsmc__fail(msg, len, "batches must be in [1, 64]");
     if (c->sample_every < 1) return couette_dsmc__fail(msg, len, "sample_every must be >= 1");
     if (c->start_sheared != 0 && c->start_sheared != 1) return couette_dsmc__fail(msg, len, "start_sheared must be 0 or 1");
+    if (couette_dsmc__layout(c, 0) == SIZE_MAX)
+        return couette_dsmc__fail(msg, len, "the state would need more memory than this platform's size_t can address");
     return COUETTE_DSMC_OK;
 }
 
 static size_t couette_dsmc__round(size_t n)
 {
     return (n + COUETTE_DSMC__ALIGN - 1) / COUETTE_DSMC__ALIGN * COUETTE_DSMC__ALIGN;
+}
+
+/* off plus count elements of elem bytes, rounded up to ALIGN; SIZE_MAX once the block
+   would not fit in a size_t (where size_t has 32 bits, 5.4e8 particles of each species
+   had wrapped the block's size around to 2 MB: a buffer of that size, then the state
+   written far beyond it). Counts come as doubles so that their products cannot wrap
+   either; on 64-bit hosts every offset is as before. */
+static size_t couette_dsmc__grow(size_t off, double count, size_t elem)
+{
+    if (off == SIZE_MAX || (double)off + count * (double)elem + 2.0 * COUETTE_DSMC__ALIGN >= (double)SIZE_MAX)
+        return SIZE_MAX;
+    return off + couette_dsmc__round((size_t)count * elem);
 }
 
 /* Lays out the block; returns its size. */
@@ -743,33 +759,33 @@ static size_t couette_dsmc__layout(const couette_dsmc_config *c, couette_dsmc *s
         size_t n = (size_t)(sp == 1 ? c->N1 : c->N2);
         for (k = 0; k < 4; ++k) {
             if (s) s->off_p[sp][k] = off;
-            off += couette_dsmc__round(n * sizeof(double));
+            off = couette_dsmc__grow(off, (double)n, sizeof(double));
         }
         if (s) s->off_lay[sp] = off;
-        off += couette_dsmc__round(M * sizeof(couette_dsmc__lay));
+        off = couette_dsmc__grow(off, (double)M, sizeof(couette_dsmc__lay));
         if (s) s->off_ref[sp] = off;              /* (the relaxations' arrays: kinetic mode only) */
-        off += boltz ? 0 : couette_dsmc__round(M * sizeof(couette_dsmc__ref));
+        if (!boltz) off = couette_dsmc__grow(off, (double)M, sizeof(couette_dsmc__ref));
         if (s) s->off_acc[sp] = off;
-        off += couette_dsmc__round(M * COUETTE_DSMC__ACC * sizeof(double));
+        off = couette_dsmc__grow(off, (double)M * COUETTE_DSMC__ACC, sizeof(double));
         if (s) s->off_debt[sp] = off;
-        off += boltz ? 0 : couette_dsmc__round(M * COUETTE_DSMC__DEBT * sizeof(double));
+        if (!boltz) off = couette_dsmc__grow(off, (double)M * COUETTE_DSMC__DEBT, sizeof(double));
     }
     if (s) s->off_samp = off;
-    off += couette_dsmc__round((size_t)c->batches * 2 * M * COUETTE_DSMC__NSAMP * sizeof(double));
+    off = couette_dsmc__grow(off, (double)c->batches * 2 * M * COUETTE_DSMC__NSAMP, sizeof(double));
     if (s) s->off_step = off;
-    off += couette_dsmc__round(M * COUETTE_DSMC__NSAMP * sizeof(double));
+    off = couette_dsmc__grow(off, (double)M * COUETTE_DSMC__NSAMP, sizeof(double));
     if (s) s->off_rng = off;
-    off += couette_dsmc__round(COUETTE_DSMC__NRNG * sizeof(uint64_t));
+    off = couette_dsmc__grow(off, (double)COUETTE_DSMC__NRNG, sizeof(uint64_t));
     if (c->model == COUETTE_DSMC_BOLTZMANN) {
         for (sp = 1; sp <= 2; ++sp) {
             size_t n = (size_t)(sp == 1 ? c->N1 : c->N2);
             if (s) s->off_idx[sp] = off;
-            off += couette_dsmc__round((size_t)couette_dsmc__list_words((long)n, c->layers) * sizeof(int32_t));
+            off = couette_dsmc__grow(off, (double)couette_dsmc__list_words((long)n, c->layers), sizeof(int32_t));
             if (s) s->off_start[sp] = off;
-            off += couette_dsmc__round(COUETTE_DSMC__STARTS * M * sizeof(int32_t));
+            off = couette_dsmc__grow(off, (double)COUETTE_DSMC__STARTS * M, sizeof(int32_t));
         }
         if (s) s->off_gmax = off;
-        off += couette_dsmc__round(2 * M * sizeof(double));
+        off = couette_dsmc__grow(off, (double)2 * M, sizeof(double));
     }
     return off;
 }

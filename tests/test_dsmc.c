@@ -117,6 +117,21 @@ static void test_config(void)
         CHECK(couette_dsmc_init(mem, 1024, &c, 0, 0, &s) == COUETTE_DSMC_ENOMEM, "too little memory");
         free(mem);
     }
+    {   /* a block larger than size_t can hold is refused: where size_t has 32 bits,
+           5.4e8 particles of each species had wrapped memory_size around to 2 MB */
+        couette_dsmc_config h = c;
+        h.N1 = h.N2 = 536870911;
+        if (sizeof(size_t) < 8)
+            CHECK(couette_dsmc_config_check(&h, msg, sizeof msg) == COUETTE_DSMC_EINVAL && strstr(msg, "size_t") &&
+                      couette_dsmc_memory_size(&h) == 0, "a block beyond size_t (32 bits): '%s'", msg);
+        else
+            CHECK(couette_dsmc_config_check(&h, msg, sizeof msg) == COUETTE_DSMC_OK &&
+                      (double)couette_dsmc_memory_size(&h) >= 64.0 * 536870911, "5.4e8 particles a species (64 bits): '%s'", msg);
+        h.N1 = h.N2 = 2000000000L; h.layers = 10000000; h.model = COUETTE_DSMC_BOLTZMANN;
+        CHECK(sizeof(size_t) < 8 ? couette_dsmc_config_check(&h, 0, 0) == COUETTE_DSMC_EINVAL
+                                 : (double)couette_dsmc_memory_size(&h) >= 64.0 * 2e9 + 4.0 * 2 * 2e9,
+              "the largest Boltzmann configuration: memory %.4g bytes", (double)couette_dsmc_memory_size(&h));
+    }
     /* memory: 4 doubles per particle plus a fixed part */
     {
         couette_dsmc_config a = c, z = c;
