@@ -62,7 +62,7 @@ TESTS := $(B)/test_c99 $(B)/test_c11 $(B)/test_sanitize $(B)/test_solver $(B)/te
 M32     := -m32 -msse2 -mfpmath=sse
 HAVE_M32 ?= $(shell printf 'int main(void){return 0;}\n' | $(CC) $(M32) -x c -o /dev/null - -lm >/dev/null 2>&1 && echo 1)
 ifeq ($(HAVE_M32),1)
-TESTS += $(B)/test_c99_m32 $(B)/test_solver_m32_quick $(B)/test_dsmc_m32_quick
+TESTS += $(B)/test_c99_m32 $(B)/test_solver_m32_quick $(B)/test_dsmc_m32_quick $(B)/test_manifest_m32
 endif
 $(B)/test_c99_m32: tests/test_couette.c $(HDR) $(TESTHDR) | $(B)
 	$(CC) $(CFLAGS) $(M32) -std=c99 $(WARN) -o $@ $< $(LDLIBS)
@@ -70,6 +70,8 @@ $(B)/test_solver_m32: tests/test_solver.c tests/solver_data.h tests/check.h $(HD
 	$(CC) $(CFLAGS) $(M32) -std=c99 $(WARN) -o $@ $< $(LDLIBS)
 $(B)/test_dsmc_m32: tests/test_dsmc.c tests/check.h $(HDR) $(DHDR) | $(B)
 	$(CC) $(CFLAGS) $(M32) -std=c99 $(WARN) -o $@ $< $(LDLIBS)
+$(B)/test_manifest_m32: tests/test_manifest.c tests/check.h examples/simulate.c $(HDR) $(DHDR) | $(B)
+	$(CC) $(CFLAGS) $(M32) -std=c99 $(WARN) -pthread -o $@ $< $(LDLIBS)
 $(B)/test_solver_m32_quick: $(B)/test_solver_m32
 	printf '#!/bin/sh\nexec %s quick\n' "$$(pwd)/$<" > $@ && chmod +x $@
 $(B)/test_dsmc_m32_quick: $(B)/test_dsmc_m32

@@ -400,6 +400,8 @@ static int whole(const char *flag, const char *v, double lo, double hi, long *n,
         failf(msg, len, "%s needs a whole number, got '%s'", flag, shown(v, b, sizeof b));
         return 0;
     }
+    if (lo < (double)LONG_MIN) lo = (double)LONG_MIN;   /* a 32-bit long: (long)x would overflow */
+    if (hi > (double)LONG_MAX) hi = (double)LONG_MAX;
     if (!(x >= lo && x <= hi)) {
         failf(msg, len, "%s must be in [%.0f, %.0f], got '%s'", flag, lo, hi, shown(v, b, sizeof b));
         return 0;
@@ -761,7 +763,8 @@ static int manifest_decode(const unsigned char *m, size_t n, int min_R, couette_
     }
     for (i = 0; i < MANIFEST_FIELDS; ++i) {
         f[i] = get64(m + 16 + 8 * i);
-        if ((is_int[i] == 1 && f[i] > 0x7fffffffu) || (is_int[i] == 2 && f[i] > ((uint64_t)1 << 62))) {
+        if ((is_int[i] == 1 && f[i] > 0x7fffffffu) ||
+            (is_int[i] == 2 && (f[i] > ((uint64_t)1 << 62) || f[i] > (uint64_t)LONG_MAX))) {   /* 32-bit long */
             failf(msg, len, "field %s out of range", names[i]);
             return 1;
         }

@@ -31,6 +31,17 @@ int main(void)
     unsigned char m[MANIFEST_SIZE], t[MANIFEST_SIZE];
     char msg[512] = "";
     int R = 0, i;
+    g_group = "whole numbers";
+    {   /* the command line's whole numbers go to a long: beyond its range (32 bits) they
+           are refused, not converted (that had been undefined: N2 = 2^31 came out as
+           LONG_MIN) */
+        long n = 0;
+        int ok = whole("--N2", "4294968297", -9e18, 9e18, &n, msg, sizeof msg);
+        CHECK(sizeof(long) < 8 ? !ok && strstr(msg, "must be in [-2147483648, 2147483647]") : ok && n == 4294968297.0,
+              "--N2 4294968297 with a %d-bit long: %d, n = %ld, '%s'", (int)(8 * sizeof(long)), ok, n, ok ? "" : msg);
+        ok = whole("--N2", "2147483647", -9e18, 9e18, &n, msg, sizeof msg);
+        CHECK(ok && n == 2147483647L, "--N2 2147483647: %d, n = %ld", ok, n);
+    }
     g_group = "manifest";
     couette_dsmc_config_default(&c);
     c.seed = 0x0123456789abcdefULL;
@@ -63,6 +74,9 @@ int main(void)
     refused(m, 8, 1 | (uint64_t)(MAX_REPLICAS + 1) << 32, "replicas ");
     refused(m, 16 + 8 * 0, (uint64_t)1 << 32, "field d out of range");              /* would be d = 0 as an int */
     refused(m, 16 + 8 * 9, ((uint64_t)1 << 62) + 1, "field N2 out of range");
+    /* 2^32 + 1000: with a 32-bit long it had become N2 = 1000 and been accepted; with a
+       64-bit one the configuration has too many particles */
+    refused(m, 16 + 8 * 9, ((uint64_t)1 << 32) + 1000, sizeof(long) < 8 ? "field N2 out of range" : "too many particles");
     refused(m, 16 + 8 * 11, (uint64_t)0x80000000u, "field layers out of range");    /* would be negative */
     refused(m, 16 + 8 * 0, 4, "configuration: ");                                   /* d = 4 */
     refused(m, 16 + 8 * 3, dbits(1.5), "configuration: ");                          /* alpha22 > 1 */
