@@ -60,10 +60,14 @@ TESTS := $(B)/test_c99 $(B)/test_c11 $(B)/test_sanitize $(B)/test_solver $(B)/te
 # bitwise checks), where the compiler has them (Debian: gcc-multilib): size_t of 32
 # bits, where a block size had wrapped around
 M32     := -m32 -msse2 -mfpmath=sse
-HAVE_M32 ?= $(shell printf 'int main(void){return 0;}\n' | $(CC) $(M32) -x c -o /dev/null - -lm >/dev/null 2>&1 && echo 1)
+HAVE_M32 ?= $(shell printf 'int main(void){return 0;}\n' | $(CC) $(M32) $(SAN) -x c -o /dev/null - -lm >/dev/null 2>&1 && echo 1)
 ifeq ($(HAVE_M32),1)
-TESTS += $(B)/test_c99_m32 $(B)/test_solver_m32_quick $(B)/test_dsmc_m32_quick $(B)/test_manifest_m32
+TESTS += $(B)/test_c99_m32 $(B)/test_solver_m32_quick $(B)/test_dsmc_m32_quick $(B)/test_manifest_m32 \
+         $(B)/fuzz_checkpoint_m32
 endif
+# (a hostile image's step counts had overflowed a 32-bit long there)
+$(B)/fuzz_checkpoint_m32: tests/fuzz_checkpoint.c tests/check.h tests/particles_ok.h $(DHDR) | $(B)
+	$(CC) $(M32) $(SAN) $(SANFP) -std=c99 $(WARN) -o $@ $< $(LDLIBS)
 $(B)/test_c99_m32: tests/test_couette.c $(HDR) $(TESTHDR) | $(B)
 	$(CC) $(CFLAGS) $(M32) -std=c99 $(WARN) -o $@ $< $(LDLIBS)
 $(B)/test_solver_m32: tests/test_solver.c tests/solver_data.h tests/check.h $(HDR) | $(B)

@@ -305,6 +305,7 @@ COUETTE_DSMC_DEF void couette_xoshiro256_fill(void *g, uint64_t *buf, size_t n);
 #ifndef COUETTE_DSMC__IMPLEMENTATION_DONE
 #define COUETTE_DSMC__IMPLEMENTATION_DONE
 
+#include <limits.h>
 #include <math.h>
 #include <stdarg.h>
 #include <string.h>
@@ -722,8 +723,12 @@ COUETTE_DSMC_DEF int couette_dsmc_config_check(const couette_dsmc_config *c, cha
     if (!(c->t_transient >= 0 && COUETTE_DSMC__FINITE(c->t_transient)) ||
         !(c->t_average >= 0 && COUETTE_DSMC__FINITE(c->t_average)))
         return couette_dsmc__fail(msg, len, "t_transient and t_average must be >= 0 and finite");
-    if (c->t_transient / c->dt > 1e15 || c->t_average / c->dt > 1e15)
-        return couette_dsmc__fail(msg, len, "too many steps");
+    {   /* the step counters are longs: 1e15 steps, or what half of a 32-bit long holds
+           (there 3.5e9 steps had overflowed the conversion) */
+        const double most = 0.5 * (double)LONG_MAX - 64.0 < 1e15 ? 0.5 * (double)LONG_MAX - 64.0 : 1e15;
+        if (c->t_transient / c->dt > most || c->t_average / c->dt > most)
+            return couette_dsmc__fail(msg, len, "too many steps");
+    }
     if (c->batches < 1 || c->batches > 64) return couette_dsmc__fail(msg, len, "batches must be in [1, 64]");
     if (c->sample_every < 1) return couette_dsmc__fail(msg, len, "sample_every must be >= 1");
     if (c->start_sheared != 0 && c->start_sheared != 1) return couette_dsmc__fail(msg, len, "start_sheared must be 0 or 1");

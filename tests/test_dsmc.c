@@ -92,7 +92,7 @@ static void test_config(void)
           "walls, L = 1e-300 with dt = 1e-310 accepted: %s", msg);
     b = c; b.L = 1e9; b.U = 1e6; b.layers = 1000;
     CHECK(couette_dsmc_config_check(&b, msg, sizeof msg) == COUETTE_DSMC_OK, "L = 1e9, U = 1e6 refused: %s", msg);
-    b = c; b.L = 1e-6; b.dt = 1e-9; b.boundary = COUETTE_DSMC_PERIODIC; b.U = 0; b.layers = 1000;
+    b = c; b.L = 1e-6; b.dt = 1e-9; b.t_transient = b.t_average = 1e-6; b.boundary = COUETTE_DSMC_PERIODIC; b.U = 0; b.layers = 1000;
     CHECK(couette_dsmc_config_check(&b, msg, sizeof msg) == COUETTE_DSMC_OK, "periodic L = 1e-6 refused: %s", msg);
     BAD(dt, 0.1, "dt too large (nu dt)");
     BAD(dt, NAN, "dt NaN");
@@ -116,6 +116,17 @@ static void test_config(void)
         couette_dsmc *s;
         CHECK(couette_dsmc_init(mem, 1024, &c, 0, 0, &s) == COUETTE_DSMC_ENOMEM, "too little memory");
         free(mem);
+    }
+    {   /* the step counters are longs: with 32 bits, 2^30 steps at most (3.5e9 had
+           overflowed the conversion in couette_dsmc__derived) */
+        couette_dsmc_config h = c;
+        h.t_transient = 0; h.t_average = 2e9 * h.dt;
+        CHECK((couette_dsmc_config_check(&h, msg, sizeof msg) == COUETTE_DSMC_OK) == (sizeof(long) >= 8),
+              "2e9 steps with a %d-bit long: '%s'", (int)(8 * sizeof(long)), msg);
+        h.t_average = 1e15 * h.dt;
+        CHECK((couette_dsmc_config_check(&h, 0, 0) == COUETTE_DSMC_OK) == (sizeof(long) >= 8), "1e15 steps");
+        h.t_average = 1.01e15 * h.dt;
+        CHECK(couette_dsmc_config_check(&h, msg, sizeof msg) == COUETTE_DSMC_EINVAL && strstr(msg, "steps"), "1.01e15 steps");
     }
     {   /* a block larger than size_t can hold is refused: where size_t has 32 bits,
            5.4e8 particles of each species had wrapped memory_size around to 2 MB */
