@@ -76,9 +76,9 @@ $(B)/test_dsmc_m32: tests/test_dsmc.c tests/check.h $(HDR) $(DHDR) | $(B)
 	$(CC) $(CFLAGS) $(M32) -std=c99 $(WARN) -o $@ $< $(LDLIBS)
 $(B)/test_manifest_m32: tests/test_manifest.c tests/check.h examples/simulate.c $(HDR) $(DHDR) | $(B)
 	$(CC) $(CFLAGS) $(M32) -std=c99 $(WARN) -pthread -o $@ $< $(LDLIBS)
-$(B)/test_solver_m32_quick: $(B)/test_solver_m32
-	printf '#!/bin/sh\nexec %s quick\n' "$$(pwd)/$<" > $@ && chmod +x $@
-$(B)/test_dsmc_m32_quick: $(B)/test_dsmc_m32
+
+# X_quick runs X at reduced size (the sanitizer, C11 and 32-bit builds)
+$(B)/%_quick: $(B)/%
 	printf '#!/bin/sh\nexec %s quick\n' "$$(pwd)/$<" > $@ && chmod +x $@
 
 $(B)/test_c99: tests/test_couette.c $(HDR) $(TESTHDR) | $(B)
@@ -92,8 +92,6 @@ $(B)/test_solver: tests/test_solver.c tests/solver_data.h tests/check.h $(HDR) |
 	$(CC) $(CFLAGS) -std=c99 $(WARN) -o $@ $< $(LDLIBS)
 $(B)/test_solver_sanitize: tests/test_solver.c tests/solver_data.h tests/check.h $(HDR) | $(B)
 	$(CC) $(SAN) $(SANFP) -O2 -std=c99 $(WARN) -o $@ $< $(LDLIBS)
-$(B)/test_solver_sanitize_quick: $(B)/test_solver_sanitize
-	printf '#!/bin/sh\nexec %s quick\n' "$$(pwd)/$<" > $@ && chmod +x $@
 $(B)/test_link: tests/link_a.c tests/link_b.c $(HDR) | $(B)
 	$(CC) $(CFLAGS) -std=c99 $(WARN) -o $@ tests/link_a.c tests/link_b.c $(LDLIBS)
 $(B)/test_static: tests/static_a.c tests/static_b.c $(HDR) | $(B)
@@ -174,10 +172,6 @@ $(B)/couette-sim-tsan: examples/simulate.c $(HDR) $(DHDR) | $(B)
 # hostile points files: the --sweep line parser (examples/simulate.c without its main)
 $(B)/fuzz_points: tests/fuzz_points.c tests/points_ok.h examples/simulate.c $(HDR) $(DHDR) | $(B)
 	$(CC) $(SAN) $(SANFP) -std=c99 $(WARN) -pthread -o $@ $< $(LDLIBS)
-$(B)/test_dsmc_c11_quick: $(B)/test_dsmc_c11
-	printf '#!/bin/sh\nexec %s quick\n' "$$(pwd)/$<" > $@ && chmod +x $@
-$(B)/test_dsmc_sanitize_quick: $(B)/test_dsmc_sanitize
-	printf '#!/bin/sh\nexec %s quick\n' "$$(pwd)/$<" > $@ && chmod +x $@
 
 # the measuring programs, which make test does not run: compiled (not linked), warnings as
 # errors, portable and for this CPU, so that they do not rot between benchmarks
