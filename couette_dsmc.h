@@ -2452,10 +2452,17 @@ static void couette_dsmc__central(const couette_dsmc__raw *r, double m, const do
     *T = m * c2 / d;
 }
 
+/* ceil(layers / group) without forming layers + group - 1 (signed overflow for a group
+   near INT_MAX; layers >= 1, group >= 1) */
+static int couette_dsmc__ncells(int layers, int group)
+{
+    return (layers - 1) / group + 1;
+}
+
 COUETTE_DSMC_DEF int couette_dsmc_cells(const couette_dsmc *s, int group)
 {
     if (!s || group < 1) return 0;
-    return (s->cfg.layers + group - 1) / group;
+    return couette_dsmc__ncells(s->cfg.layers, group);
 }
 
 static int couette_dsmc__profile_src(couette_dsmc__src *src, int sp, int b, int group, couette_dsmc_cell *out)
@@ -2465,7 +2472,7 @@ static int couette_dsmc__profile_src(couette_dsmc__src *src, int sp, int b, int 
     double S = 0;
     if (!out || (sp != 1 && sp != 2) || group < 1 || b >= c->batches || b < -1) return COUETTE_DSMC_EINVAL;
     if (b >= 0) { src->b0 = b; src->b1 = b + 1; }
-    nc = (c->layers + group - 1) / group;
+    nc = couette_dsmc__ncells(c->layers, group);
     for (ic = 0; ic < nc; ++ic) {
         int I0 = ic * group, I1 = I0 + group > c->layers ? c->layers : I0 + group;
         couette_dsmc__raw r0;

@@ -10,6 +10,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <float.h>
+#include <limits.h>
 
 #include "check.h"
 
@@ -405,6 +406,9 @@ static void test_arguments(void)
     fails += couette_dsmc_get_particles(0, 2, &p) != COUETTE_DSMC_EINVAL || couette_dsmc_get_particles(s, 0, &p) != COUETTE_DSMC_EINVAL ||
              couette_dsmc_get_particles(s, 3, &p) != COUETTE_DSMC_EINVAL || couette_dsmc_get_particles(s, 2, 0) != COUETTE_DSMC_EINVAL;
     fails += couette_dsmc_cells(0, 1) != 0 || couette_dsmc_cells(s, 0) != 0 || couette_dsmc_cells(s, 3) != 7;
+    /* a group near INT_MAX: one cell (layers + group - 1 had overflowed, undefined) */
+    fails += couette_dsmc_cells(s, INT_MAX) != 1 || couette_dsmc_cells(s, INT_MAX - 1) != 1 ||
+             couette_dsmc_cells(s, INT_MIN) != 0 || couette_dsmc_cells(s, c.layers) != 1 || couette_dsmc_cells(s, c.layers - 1) != 2;
     /* nothing sampled yet */
     fails += couette_dsmc_measure(s, 0.5, &b) != COUETTE_DSMC_ESTATE || couette_dsmc_profile(s, 2, -1, 1, cell) != COUETTE_DSMC_ESTATE;
     run_all(s);
@@ -413,7 +417,8 @@ static void test_arguments(void)
     fails += couette_dsmc_profile(0, 2, -1, 1, cell) != COUETTE_DSMC_EINVAL || couette_dsmc_profile(s, 3, -1, 1, cell) != COUETTE_DSMC_EINVAL ||
              couette_dsmc_profile(s, 2, c.batches, 1, cell) != COUETTE_DSMC_EINVAL ||
              couette_dsmc_profile(s, 2, -2, 1, cell) != COUETTE_DSMC_EINVAL || couette_dsmc_profile(s, 2, -1, 0, cell) != COUETTE_DSMC_EINVAL ||
-             couette_dsmc_profile(s, 2, -1, 1, 0) != COUETTE_DSMC_EINVAL || couette_dsmc_profile(s, 1, 1, 3, cell) != COUETTE_DSMC_OK;
+             couette_dsmc_profile(s, 2, -1, 1, 0) != COUETTE_DSMC_EINVAL || couette_dsmc_profile(s, 1, 1, 3, cell) != COUETTE_DSMC_OK ||
+             couette_dsmc_profile(s, 2, -1, INT_MAX, cell) != COUETTE_DSMC_OK || couette_dsmc_profile(s, 2, INT_MIN, 1, cell) != COUETTE_DSMC_EINVAL;
     fails += couette_dsmc_measure(0, 0.5, &b) != COUETTE_DSMC_EINVAL || couette_dsmc_measure(s, 0.5, 0) != COUETTE_DSMC_EINVAL ||
              couette_dsmc_measure(s, 0.0, &b) != COUETTE_DSMC_EINVAL || couette_dsmc_measure(s, 1.5, &b) != COUETTE_DSMC_EINVAL ||
              couette_dsmc_measure(s, NAN, &b) != COUETTE_DSMC_EINVAL || couette_dsmc_measure(s, 1.0, &b) != COUETTE_DSMC_OK ||
