@@ -205,6 +205,9 @@ awk -v N="$N" -v steps="$STEPS" -v tol="$TOL" -v clif="$work/cli.rates" '
         printf "|---|---|---|---|---|---|---|---|\n"
         printf "| %.3g | %d | %s | %s | %s | %.5f | %.5f | %+.2f %% |\n", N, steps, rng(s1, s2), rng(c1, c2), rng(q1, q2), cs, cc, d
         printf "per CPU second of each code; per wall second: SPARTA %s, couette %s, ratio %s\n", rng(w1, w2), rng(v1, v2), rng(p1, p2)
+        # on a VM whose speed drifts, a 3 s couette run and the 40 s SPARTA run next to it
+        # see different phases of it; each code at its fastest is the steadier comparison
+        printf "best of the runs (each code at its fastest): SPARTA %.3g, couette %.3g /CPU-s, ratio %.3g\n", s2, c2, c2 / s2
         if (l1 != "") printf "couette-sim (CLI, the same steps): %s /CPU-s (%s times SPARTA), %s /wall-s\n", rng(l1, l2), rng(l1 / s2, l2 / s1), rng(m1, m2)
         printf "%d run(s) each; ranges over the runs; ratios per run (same seed, run next to each other)\n", n
         if (d > tol || d < -tol) { printf "compare.sh: collision rates differ by %.2f %% (> %s %%): not the same physics\n", d, tol > "/dev/stderr"; exit 3 }
