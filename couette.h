@@ -1809,7 +1809,8 @@ static void couette__nodes(couette__quad *q, const double *w, const double *jac,
     double z = q->z, hz = 0.5 * z, m2z = z > 0 ? -2.0 / z : 0.0, two_y = 2.0 * q->y;
     int i, k;
     for (i = 0; i < n; ++i) {
-        em[i] = z > 0 ? COUETTE_EXPM1(-hz * w[i]) : 0.0;
+        cc[i] = hz * w[i];                      /* x = z w/2, until cc holds c^2 */
+        em[i] = z > 0 ? COUETTE_EXPM1(-cc[i]) : 0.0;
         ex[i] = COUETTE_EXP(-w[i]);
     }
     for (i = 0; i < n; ++i) {
@@ -1817,7 +1818,7 @@ static void couette__nodes(couette__quad *q, const double *w, const double *jac,
            rounding for x < 1e-290. There -2/z times expm1(-x) would lose every digit
            once expm1 is subnormal or 0 (z ~ 1e-300 at |y| ~ 1e100: no convergence) and
            be -Inf * 0 = NaN when z itself is subnormal; above, it is kept as it was. */
-        double c = hz * w[i] < COUETTE__C_IS_W ? w[i] : m2z * em[i], E = 1.0 + em[i];
+        double c = cc[i] < COUETTE__C_IS_W ? w[i] : m2z * em[i], E = 1.0 + em[i];
         cc[i] = c * c;
         u[i] = two_y * cc[i];
         e1[i] = ex[i] * E * E * jac[i];         /* e^{-(1+z) w} dw/dxi */

@@ -725,7 +725,8 @@ COUETTE_DSMC_DEF int couette_dsmc_config_check(const couette_dsmc_config *c, cha
         return couette_dsmc__fail(msg, len, "t_transient and t_average must be >= 0 and finite");
     {   /* the step counters are longs: 1e15 steps, or what half of a 32-bit long holds
            (there 3.5e9 steps had overflowed the conversion) */
-        const double most = 0.5 * (double)LONG_MAX - 64.0 < 1e15 ? 0.5 * (double)LONG_MAX - 64.0 : 1e15;
+        double most = 0.5 * (double)LONG_MAX - 64.0;
+        if (most > 1e15) most = 1e15;
         if (c->t_transient / c->dt > most || c->t_average / c->dt > most)
             return couette_dsmc__fail(msg, len, "too many steps");
     }
@@ -2669,11 +2670,11 @@ static int couette_dsmc__bulk_values(const couette_dsmc__src *s, double frac, do
                 sum[4] += L.q2x * g2; sum[5] += L.q2y * g2; sum[6] += g2 * g2;
                 if (L.p2 < pmin) pmin = L.p2;
                 if (L.p2 > pmax) pmax = L.p2;
-                if (with1 && !(L.n1 * L.T1 > 0 && L.n1 * L.T2 > 0 && L.nu1 > 0 && L.nu2 > 0 && L.n2 > 0)) cold1 = 1;
-                else if (with1) {
-                    double p1 = L.n1 * L.T1, n1T2 = L.n1 * L.T2;
+                if (with1) {
+                    double p1 = L.n1 * L.T1, n1T2 = L.n1 * L.T2, g1;
+                    if (!(p1 > 0 && n1T2 > 0 && L.nu1 > 0 && L.nu2 > 0 && L.n2 > 0)) { cold1 = 1; continue; }
                     /* (III.28): q1 = -lambda1 (d+2)/2 n1 T2/(m1 nu1) dT2/dy, q1x = phi1 (same) */
-                    double g1 = 0.5 * (d + 2) * n1T2 / (c->mu * L.nu1) * L.nu2 * dT;
+                    g1 = 0.5 * (d + 2) * n1T2 / (c->mu * L.nu1) * L.nu2 * dT;
                     sum[7] += L.T1 / L.T2;                   /* chi */
                     sum[16] += p1;
                     if (p1 < p1min) p1min = p1;
