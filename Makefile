@@ -63,8 +63,14 @@ M32     := -m32 -msse2 -mfpmath=sse
 HAVE_M32 ?= $(shell printf 'int main(void){return 0;}\n' | $(CC) $(M32) $(SAN) -x c -o /dev/null - -lm >/dev/null 2>&1 && echo 1)
 ifeq ($(HAVE_M32),1)
 TESTS += $(B)/test_c99_m32 $(B)/test_solver_m32_quick $(B)/test_dsmc_m32_quick $(B)/test_manifest_m32 \
-         $(B)/fuzz_checkpoint_m32
+         $(B)/fuzz_checkpoint_m32 tests/test_ckpt_abi.sh
+TESTBINS += $(B)/ckpt_abi $(B)/ckpt_abi_m32
 endif
+# a checkpoint between a 64- and a 32-bit build (tests/test_ckpt_abi.sh)
+$(B)/ckpt_abi: tests/ckpt_abi.c $(DHDR) | $(B)
+	$(CC) $(CFLAGS) -std=c99 $(WARN) -o $@ $< $(LDLIBS)
+$(B)/ckpt_abi_m32: tests/ckpt_abi.c $(DHDR) | $(B)
+	$(CC) $(CFLAGS) $(M32) -std=c99 $(WARN) -o $@ $< $(LDLIBS)
 # (a hostile image's step counts had overflowed a 32-bit long there)
 $(B)/fuzz_checkpoint_m32: tests/fuzz_checkpoint.c tests/check.h tests/particles_ok.h $(DHDR) | $(B)
 	$(CC) $(M32) $(SAN) $(SANFP) -std=c99 $(WARN) -o $@ $< $(LDLIBS)
@@ -191,7 +197,7 @@ $(B)/fuzz_lib_syntax.ok: tests/fuzz_lib.c tests/particles_ok.h tests/points_ok.h
 	touch $@
 
 # tests/test_scale.sh runs the MPI build too: make test needs mpicc (CI installs it)
-test: $(B)/cpp_syntax.ok $(B)/bench_syntax.ok $(B)/fuzz_lib_syntax.ok $(B)/test_overrides $(B)/test_overrides_clang $(B)/coefficients $(TESTS) $(B)/couette-sim $(B)/couette-sim-mpi $(B)/couette-sim-tsan
+test: $(B)/cpp_syntax.ok $(B)/bench_syntax.ok $(B)/fuzz_lib_syntax.ok $(B)/test_overrides $(B)/test_overrides_clang $(B)/coefficients $(TESTS) $(TESTBINS) $(B)/couette-sim $(B)/couette-sim-mpi $(B)/couette-sim-tsan
 	@[ "$(HAVE_M32)" = 1 ] || echo "make test: $(CC) cannot build 32-bit programs ($(M32); Debian: gcc-multilib): the 32-bit builds are skipped"
 	@sh tests/run_all.sh $(TESTS)
 

@@ -112,7 +112,9 @@
                                            3: sampled second and third moments per step, centred;
                                            4: per-step v_x^2, v_y^2, v_x v_y, impurity draw tensor;
                                            5: Boltzmann cell lists with room, starts and ends;
-                                           6: less room, and spills, in the Boltzmann lists) */
+                                           6: less room, and spills, in the Boltzmann lists; the
+                                           version word's high 32 bits tag the writer's ABI, 0 in
+                                           images from before the tag) */
 
 #ifndef COUETTE_DSMC_DEF
 #ifdef COUETTE_DSMC_STATIC
@@ -260,7 +262,9 @@ COUETTE_DSMC_DEF int couette_dsmc_measure_replicas(const couette_dsmc_config *c,
 COUETTE_DSMC_DEF int couette_dsmc_profile_replicas(const couette_dsmc_config *c, const double *blocks, int replicas,
                                                    int species, int batch, int group, couette_dsmc_cell *out);
 
-/* Checkpoints: a byte image of the whole state with a format version and a checksum.
+/* Checkpoints: a byte image of the whole state with a format version, its build's ABI
+   and a checksum (native bytes: a build of another ABI or byte order refuses it, and
+   says so).
    Restoring it and advancing gives bitwise the same results as never stopping (with
    the built-in generator; a user generator must be saved and restored by its owner).
    An image is input, and its checksum is no key: load checks all of the state against
@@ -2184,6 +2188,18 @@ static void couette_dsmc__derived(const couette_dsmc_config *c, couette_dsmc *s)
 
 /* Boltzmann mode: the first guess of the running g_max of a cell, gas-gas (sp = 2)
    or impurity-gas (sp = 1); g_max only grows from it */
+/* The build's ABI, as an image records it in the high 32 bits of its version word (0
+   in images of builds before it; the low 32 bits are the format version): the state
+   header's size and the offset of its array offsets, which differ wherever a long, a
+   size_t, a pointer or the alignment of a 64-bit type differ (ILP32, LP64, LLP64).
+   magic, version and block_size are 64-bit words at bytes 0, 8 and 16 in every ABI,
+   so a build reads another's tag; without it a 32-bit build read a 64-bit image's
+   configuration at the wrong offsets and named the first field that looked invalid. */
+static uint64_t couette_dsmc__abi(void)
+{
+    return (uint64_t)1 << 31 | (uint64_t)(sizeof(couette_dsmc) & 0x7fff) << 16 | (uint64_t)(offsetof(couette_dsmc, off_p) & 0xffff);
+}
+
 static double couette_dsmc__gmax0(const couette_dsmc_config *c, int sp)
 {
     return sp == 2 ? 6.0 * COUETTE_DSMC_SQRT(2.0 * COUETTE_DSMC__TW)
@@ -2203,7 +2219,7 @@ COUETTE_DSMC_DEF int couette_dsmc_init(void *mem, size_t size, const couette_dsm
     s = couette_dsmc__place(mem);
     COUETTE_DSMC_MEMSET(s, 0, need);
     s->magic = COUETTE_DSMC__MAGIC;
-    s->version = COUETTE_DSMC_FORMAT_VERSION;
+    s->version = COUETTE_DSMC_FORMAT_VERSION | couette_dsmc__abi() << 32;
     s->block_size = need;
     s->cfg = *c;
     couette_dsmc__layout(c, s);
@@ -3108,6 +3124,14 @@ static int couette_dsmc__why(char *msg, size_t len, int status, const char *fmt,
     return status;
 }
 
+static uint64_t couette_dsmc__swap64(uint64_t x)
+{
+    uint64_t r = 0;
+    int i;
+    for (i = 0; i < 8; ++i, x >>= 8) r = r << 8 | (x & 0xff);
+    return r;
+}
+
 /* the header of an image; with_hash = 0: all but its checksum (the state check
    computes it along the way) */
 static int couette_dsmc__check_header(const void *buf, size_t size, couette_dsmc *hdr, int with_hash, char *msg, size_t len)
@@ -3121,10 +3145,21 @@ static int couette_dsmc__check_header(const void *buf, size_t size, couette_dsmc
                                  (unsigned long long)size);
     COUETTE_DSMC_MEMCPY(hdr, buf, sizeof *hdr);
     if (hdr->magic != COUETTE_DSMC__MAGIC)
-        return couette_dsmc__why(msg, len, COUETTE_DSMC_EFORMAT, "not a couette_dsmc checkpoint (no magic number)");
-    if (hdr->version != COUETTE_DSMC_FORMAT_VERSION)
+        return couette_dsmc__why(msg, len, COUETTE_DSMC_EFORMAT, "%s",
+                                 couette_dsmc__swap64(hdr->magic) == COUETTE_DSMC__MAGIC
+                                     ? "a couette_dsmc checkpoint of the other byte order (images are native: load it on "
+                                       "a machine of its writer's byte order)"
+                                     : "not a couette_dsmc checkpoint (no magic number)");
+    if ((hdr->version & 0xffffffffu) != COUETTE_DSMC_FORMAT_VERSION)
         return couette_dsmc__why(msg, len, COUETTE_DSMC_EFORMAT, "format version %llu, this code reads version %d",
-                                 (unsigned long long)hdr->version, COUETTE_DSMC_FORMAT_VERSION);
+                                 (unsigned long long)(hdr->version & 0xffffffffu), COUETTE_DSMC_FORMAT_VERSION);
+    if (hdr->version >> 32 && hdr->version >> 32 != couette_dsmc__abi())
+        return couette_dsmc__why(msg, len, COUETTE_DSMC_EFORMAT,
+                                 "written by a build of another ABI (state header of %u bytes, offsets from byte %u; "
+                                 "here %u and %u: 32- against 64-bit, or another long): images are native, load it "
+                                 "with a build for its writer's platform",
+                                 (unsigned)(hdr->version >> 48 & 0x7fff), (unsigned)(hdr->version >> 32 & 0xffff),
+                                 (unsigned)(couette_dsmc__abi() >> 16 & 0x7fff), (unsigned)(couette_dsmc__abi() & 0xffff));
     if (couette_dsmc_config_check(&hdr->cfg, why, sizeof why) != COUETTE_DSMC_OK)
         return couette_dsmc__why(msg, len, COUETTE_DSMC_EFORMAT, "invalid configuration: %s", why);
     need = couette_dsmc__layout(&hdr->cfg, 0);

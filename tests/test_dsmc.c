@@ -894,6 +894,50 @@ static void test_determinism_and_checkpoints(void)
         bb[0] ^= 0xff;
         CHECK(couette_dsmc_checkpoint_config(buf, ck, &cc) == COUETTE_DSMC_EFORMAT, "foreign magic");
         bb[0] ^= 0xff;
+        {   /* the header's words: byte order, ABI tag (bits 32-63 of the version), an untagged image */
+            couette_dsmc *img = (couette_dsmc *)buf, *y = 0;
+            const uint64_t v = img->version, h0 = couette_dsmc__hash(buf, ck - 8);
+            char msg[300];
+            CHECK(v >> 32 == couette_dsmc__abi() && (v & 0xffffffffu) == COUETTE_DSMC_FORMAT_VERSION, "tagged with the ABI");
+            img->magic = couette_dsmc__swap64(COUETTE_DSMC__MAGIC);
+            msg[0] = 0;
+            CHECK(couette_dsmc_checkpoint_check(buf, ck, 0, 0, msg, sizeof msg) == COUETTE_DSMC_EFORMAT &&
+                      strstr(msg, "other byte order") != 0, "the other byte order, said (%s)", msg);
+            img->magic = COUETTE_DSMC__MAGIC;
+            img->version = v ^ (uint64_t)1 << 33;             /* another header size */
+            memcpy(bb + ck - 8, &h0, 8);
+            msg[0] = 0;
+            CHECK(couette_dsmc_checkpoint_check(buf, ck, 0, 0, msg, sizeof msg) == COUETTE_DSMC_EFORMAT &&
+                      strstr(msg, "another ABI") != 0, "another ABI's tag, said (%s)", msg);
+            CHECK(couette_dsmc_checkpoint_config(buf, ck, &cc) == COUETTE_DSMC_EFORMAT, "another ABI's tag: no config");
+            img->version = v + ((uint64_t)1 << 32);             /* the format version's word untouched */
+            CHECK(couette_dsmc_checkpoint_check(buf, ck, 0, 0, msg, sizeof msg) == COUETTE_DSMC_EFORMAT, "a tag off by one");
+            img->version = (v & 0xffffffffu) + 1;
+            CHECK(couette_dsmc_checkpoint_check(buf, ck, 0, 0, msg, sizeof msg) == COUETTE_DSMC_EFORMAT &&
+                      strstr(msg, "format version 7") != 0, "an untagged image of another format version (%s)", msg);
+            img->version = v & 0xffffffffu;                     /* as builds before the tag wrote it */
+            {
+                const uint64_t h = couette_dsmc__hash(buf, ck - 8);
+                memcpy(bb + ck - 8, &h, 8);
+            }
+            CHECK(couette_dsmc_checkpoint_load(buf, ck, mr, n, 0, 0, &y) == COUETTE_DSMC_OK && y, "an untagged image loads");
+            if (y) {
+                void *m3;
+                couette_dsmc *z = make(&c, &m3);
+                if (z && couette_dsmc_checkpoint_load(buf, ck, m3, n, 0, 0, &z) == COUETTE_DSMC_OK) {
+                    couette_dsmc_advance(y, 30);
+                    y->version = v;
+                    img->version = v;
+                    memcpy(bb + ck - 8, &h0, 8);
+                    CHECK(couette_dsmc_checkpoint_load(buf, ck, m3, n, 0, 0, &z) == COUETTE_DSMC_OK, "the tagged image loads");
+                    couette_dsmc_advance(z, 30);
+                    CHECK(memcmp(y, z, state_bytes(y)) == 0, "and runs on as the tagged one, bitwise");
+                } else CHECK(0, "a second state");
+                free(m3);
+            }
+            img->version = v;
+            memcpy(bb + ck - 8, &h0, 8);
+        }
         memset(buf, 'x', ck);
         CHECK(couette_dsmc_checkpoint_config(buf, ck, &cc) == COUETTE_DSMC_EFORMAT, "foreign file");
         CHECK(couette_dsmc_checkpoint_load(0, ck, mr, n, 0, 0, &x) == COUETTE_DSMC_EFORMAT, "NULL");
