@@ -1638,22 +1638,59 @@ static int place_of(const char *path, struct stat *dir, const char **name)
     return st;
 }
 
+/* The file that writing to path, not there yet, creates: path itself or, where path is
+   a dangling symbolic link, its target (a chain followed for up to 40 links; a relative
+   target from its link's directory). malloc'd; 0 when out of memory. (A checkpoint is
+   renamed over its path, which replaces such a link rather than writing its target:
+   there this is a name that may clash, and a clash is refused; the files fopen writes
+   follow the link.) */
+static char *pending_path(const char *path)
+{
+    enum { CAP = 4096 };
+    char *p = str_cat3(path, "", ""), *buf = malloc(CAP);
+    struct stat st;
+    int hops;
+    for (hops = 0; p && buf && hops < 40 && lstat(p, &st) == 0 && S_ISLNK(st.st_mode); ++hops) {
+        const ssize_t n = readlink(p, buf, CAP);
+        char *next, *d;
+        if (n <= 0 || n >= CAP) break;            /* (unreadable or too long: the link's own name) */
+        buf[n] = '\0';
+        d = buf[0] == '/' ? 0 : dir_of(p);
+        next = buf[0] == '/' ? str_cat3(buf, "", "") : (d ? str_cat3(d, "/", buf) : 0);
+        free(d);
+        free(p);
+        p = next;
+    }
+    if (!buf) { free(p); p = 0; }
+    free(buf);
+    return p;
+}
+
 /* Two of a run's files that are one: the same name; the same existing regular file
    under two names; or, for files not there yet, the same name in the same directory
-   (dir/./f and dir/f). A device (/dev/null twice) is not a clash. */
+   (dir/./f and dir/f), a dangling symbolic link standing for the file it points to
+   (--profiles L --snapshot T:F with L -> F had both written F). A device (/dev/null
+   twice) is not a clash. */
 static int clash(const char *a, const char *b)
 {
     struct stat x, y;
     const char *na, *nb;
-    int ea, eb;
+    char *ra, *rb;
+    int ea, eb, hit;
     if (!a || !b) return 0;
     ea = stat(a, &x) == 0;
     eb = stat(b, &y) == 0;
     if (ea && eb) return x.st_dev == y.st_dev && x.st_ino == y.st_ino && S_ISREG(x.st_mode);
     if (ea || eb) return 0;
     if (!strcmp(a, b)) return 1;
-    return place_of(a, &x, &na) == 0 && place_of(b, &y, &nb) == 0 && x.st_dev == y.st_dev && x.st_ino == y.st_ino &&
-           !strcmp(na, nb);
+    ra = pending_path(a);
+    rb = pending_path(b);
+    hit = !ra || !rb || !strcmp(ra, rb) ||          /* (out of memory: refused, as if it clashed) */
+          (place_of(ra, &x, &na) == 0 && place_of(rb, &y, &nb) == 0 && x.st_dev == y.st_dev && x.st_ino == y.st_ino &&
+           !strcmp(na, nb));
+    free(ra);
+    free(rb);
+    return hit;
 }
 
 /* file i of the checkpoint base of R replicas: i = -1 the manifest (the single run's

@@ -84,6 +84,17 @@ check "[ $rc -eq 2 ] && grep -q \"snapshot '$T/./s2.tsv' is given twice; nothing
 $SIM $SMALL --profiles "$T/pp.tsv" --snapshot "0.5:$T/pp.tsv" >"$T/out" 2>"$T/err"; rc=$?
 check "[ $rc -eq 2 ] && grep -q \"snapshot '$T/pp.tsv' is also the --profiles file; nothing run\" '$T/err'" \
       "--snapshot = --profiles: exit $rc, $(cat "$T/err")"
+# a dangling symbolic link is the file it points to (fopen creates that): absolute and
+# relative targets (both runs had written one file twice, exit 0)
+ln -s "$T/dl_target.tsv" "$T/dl_link.tsv"
+$SIM $SMALL --profiles "$T/dl_link.tsv" --snapshot "0.5:$T/dl_target.tsv" >"$T/out" 2>"$T/err"; rc=$?
+check "[ $rc -eq 2 ] && [ ! -e '$T/dl_target.tsv' ] && grep -q \"snapshot '$T/dl_target.tsv' is also the --profiles file; nothing run\" '$T/err'" \
+      "--profiles L --snapshot T, L -> T dangling: exit $rc, $(cat "$T/err")"
+mkdir "$T/dl"
+ln -s ../dl_t2.tsv "$T/dl/l2.tsv"
+$SIM $SMALL --snapshot "0.4:$T/./dl_t2.tsv" --profiles "$T/dl/l2.tsv" >"$T/out" 2>"$T/err"; rc=$?
+check "[ $rc -eq 2 ] && grep -q \"snapshot '$T/./dl_t2.tsv' is also the --profiles file; nothing run\" '$T/err'" \
+      "a relative dangling link to another output: exit $rc, $(cat "$T/err")"
 
 # standard output redirected to an output file: refused (the profiles' fopen had
 # truncated the summary away, a checkpoint's rename put it in a deleted file); to a pipe
