@@ -8,6 +8,8 @@
 #include "../couette.h"
 
 #include <errno.h>
+#include <float.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -51,12 +53,15 @@ static void usage(FILE *f)
         "Exit status: 0 success, 1 some point failed, 2 bad usage.\n");
 }
 
+/* a number as strtod reads it; one that underflows (1e-320, a subnormal or zero) is
+   that number (strtod's ERANGE there had made it "bad", while 0x1p-1074 passed), one
+   that overflows (1e400) is refused */
 static int parse_double(const char *s, double *v)
 {
     char *end;
     errno = 0;
     *v = strtod(s, &end);
-    return errno == 0 && end != s && *end == '\0';
+    return (errno == 0 || (errno == ERANGE && fabs(*v) <= DBL_MIN)) && end != s && *end == '\0';
 }
 
 /* a finite number: the points of lists and ranges (a NaN or Inf there is bad usage,

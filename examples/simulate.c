@@ -24,7 +24,9 @@
 #include "../couette_dsmc.h"
 
 #include <errno.h>
+#include <float.h>
 #include <limits.h>
+#include <math.h>
 #include <pthread.h>
 #include <signal.h>
 #include <stdarg.h>
@@ -383,8 +385,12 @@ static int num(const char *flag, const char *v, double *x, char *msg, size_t len
     char *end, b[48];
     errno = 0;
     *x = strtod(v, &end);
-    if (errno || end == v || *end != '\0' || *x != *x) {
+    if (end == v || *end != '\0' || *x != *x || (errno && errno != ERANGE)) {
         failf(msg, len, "%s needs a number, got '%s'", flag, shown(v, b, sizeof b));
+        return 0;
+    }
+    if (errno == ERANGE && !(fabs(*x) <= DBL_MIN)) {    /* (an underflow is its number, 1e-320 or 0) */
+        failf(msg, len, "%s: '%s' is beyond the range of a double", flag, shown(v, b, sizeof b));
         return 0;
     }
     return 1;

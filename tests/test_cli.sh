@@ -19,6 +19,12 @@ for args in "--bogus 1" "--N2 0" "--N1 -1" "--L -1" "--L 0" "--L nan" "--dt 1" "
     $SIM $args >"$T/out" 2>"$T/err"; rc=$?
     check "[ $rc -eq 2 ] && [ -s '$T/err' ] && [ ! -s '$T/out' ]" "'$args': exit $rc, stderr '$(head -c 80 "$T/err")'"
 done
+# a number beyond a double's range, and one that underflows (it is its number: --dt
+# 1e-320 had been "--dt needs a number")
+$SIM --L 1e400 >"$T/out" 2>"$T/err"; rc=$?
+check "[ $rc -eq 2 ] && grep -q -- \"--L: '1e400' is beyond the range of a double\" '$T/err'" "--L 1e400: exit $rc, $(cat "$T/err")"
+$SIM --dt 1e-320 >"$T/out" 2>"$T/err"; rc=$?
+check "[ $rc -eq 2 ] && ! grep -q 'needs a number' '$T/err' && [ -s '$T/err' ]" "--dt 1e-320: exit $rc, $(cat "$T/err")"
 # an empty file name (--profiles '' had run to its end, then failed on it)
 for f in --profiles --checkpoint --resume --sweep --out; do
     $SIM --N2 2000 --N1 0 --t-transient 0.3 --t-average 1 --batches 4 --quiet $f '' >"$T/out" 2>"$T/err"; rc=$?

@@ -65,8 +65,13 @@ check "[ $rc -eq 0 ] && grep -q -- '--a-range' '$T/o' && grep -q 'a_min:10:50' '
 $CO --version >"$T/o" 2>&1; rc=$?
 check "[ $rc -eq 0 ] && grep -q '^couette [0-9]' '$T/o'" "--version"
 
+# a number that underflows is that number (1e-320 had been a "bad list", 0x1p-1074 not)
+$CO --a 1e-320 >"$T/o" 2>"$T/e"; rc=$?
+check "[ $rc -eq 0 ] && awk -F'\t' 'NR == 2 { v = \$1 } END { exit !(NR == 2 && v ~ /^9\\.999[0-9]*e-321\$/) }' '$T/o'" \
+      "--a 1e-320 (a subnormal): exit $rc, $(head -c 80 "$T/e")"
+
 # usage errors
-for args in "--bogus" "--bogus 1" "--d 4" "--d" "--alpha22 abc" "--alpha22 1.5" "--mu -1" "--a 1,x" "--a ''" \
+for args in "--a 1e400" "--bogus" "--bogus 1" "--d 4" "--d" "--alpha22 abc" "--alpha22 1.5" "--mu -1" "--a 1,x" "--a ''" \
             "--a-range 1:2:0" "--a-range 1:2" "--a2-range 1:2:2.5" "--thresholds 0:1" \
             "--alpha22 nan" "--mu inf" "--omega 0" "--a nan,1" "--a 1,inf" "--a-range 0:inf:3" "--gamma -inf" \
             "--thresholds nan:1:2"; do
