@@ -242,6 +242,13 @@ typedef struct {
 } couette_dsmc_bulk;
 COUETTE_DSMC_DEF int couette_dsmc_measure(const couette_dsmc *sim, double bulk_fraction,
                                           couette_dsmc_bulk *out);
+/* The layers of configuration c in the bulk of fraction bulk_fraction (those whose
+   centres lie within |y| <= bulk_fraction L/2, as couette_dsmc_measure takes them), so
+   that a host can refuse, before a run, a bulk too thin to be measured (fewer than
+   COUETTE_DSMC_BULK_MIN layers); -1 for an invalid configuration or a fraction outside
+   (0, 1]. */
+#define COUETTE_DSMC_BULK_MIN 5
+COUETTE_DSMC_DEF int couette_dsmc_bulk_layers(const couette_dsmc_config *c, double bulk_fraction);
 
 /* Replicas: R independent runs of one system, replica i with the seed
    couette_dsmc_replica_seed(c.seed, i) (replica 0: c.seed itself), pooled into one
@@ -2705,7 +2712,7 @@ static int couette_dsmc__bulk_values(const couette_dsmc__src *s, double frac, do
                 }
             }
         }
-        if (pass == 1 && (nb < 5 || !(smax > 0))) { *nbulk = nb; return COUETTE_DSMC_EINVAL; }
+        if (pass == 1 && (nb < COUETTE_DSMC_BULK_MIN || !(smax > 0))) { *nbulk = nb; return COUETTE_DSMC_EINVAL; }
         if (pass == 2) {
             double A[5][6];
             int i, j, r;
@@ -2896,6 +2903,16 @@ static int couette_dsmc__measure_src(const couette_dsmc__src *src, double frac, 
     out->batches_used = src->R >= 2 ? src->R * src->c->batches : couette_dsmc__finished(src, 0);
     out->replicas = src->R;
     return COUETTE_DSMC_OK;
+}
+
+COUETTE_DSMC_DEF int couette_dsmc_bulk_layers(const couette_dsmc_config *c, double frac)
+{
+    couette_dsmc__src q;
+    int I, n = 0;
+    if (!c || couette_dsmc_config_check(c, 0, 0) != COUETTE_DSMC_OK || !(frac > 0 && frac <= 1)) return -1;
+    couette_dsmc__src_init(&q, c, 0, 0, 0);
+    for (I = 0; I < c->layers; ++I) n += COUETTE_DSMC_FABS(couette_dsmc__src_centre(&q, I)) <= 0.5 * frac * c->L;
+    return n;
 }
 
 COUETTE_DSMC_DEF int couette_dsmc_measure(const couette_dsmc *s, double frac, couette_dsmc_bulk *out)

@@ -555,6 +555,18 @@ static int parse_options(int argc, char **argv, int from, options *o, char *msg,
     return 0;
 }
 
+/* 0 if the bulk of configuration c holds layers enough for the measurement, else 1
+   with the reason in msg: a run with too thin a bulk had gone to its end and then
+   failed with "measurement failed: invalid configuration or argument" */
+static int bulk_short(const couette_dsmc_config *c, double bulk, char *msg, size_t len)
+{
+    const int nb = couette_dsmc_bulk_layers(c, bulk);
+    if (nb >= COUETTE_DSMC_BULK_MIN) return 0;
+    failf(msg, len, "the bulk (--bulk %g) holds %d of the %d layers; its fits need at least %d (more --layers, or a "
+          "larger --bulk)", bulk, nb, c->layers, COUETTE_DSMC_BULK_MIN);
+    return 1;
+}
+
 /* The defaults that depend on other flags, and the checks of the whole: 0, or 2 with
    the reason. A fresh system (no --resume) must pass couette_dsmc_config_check and
    have error bars (batches >= 2, t-average > 0). */
@@ -579,6 +591,7 @@ static int options_finish(options *o, int from, char *msg, size_t len)
     if (couette_dsmc_config_check(&o->c, cm, sizeof cm) != COUETTE_DSMC_OK) return failf(msg, len, "%s", cm);
     if (o->c.batches < 2) return failf(msg, len, "--batches must be >= 2 for error bars");
     if (!(o->c.t_average > 0)) return failf(msg, len, "--t-average must be > 0");
+    if (bulk_short(&o->c, o->bulk, msg, len)) return 2;
     {   /* every batch gets a sample iff a batch's steps (as the library counts them) are
            at least sample_every; else the run would end with "measurement failed" */
         const double sb = floor(o->c.t_average / o->c.dt / o->c.batches + 0.5);
@@ -1596,6 +1609,10 @@ static int resolve(const options *o, couette_dsmc_config *c, int *R, FILE *log, 
     }
     if (!want && (o->system_flags || o->replicas_set))
         say(log, "resuming '%s' with its own configuration; the system flags are ignored", o->resume);
+    if (bulk_short(c, o->bulk, msg, sizeof msg)) {
+        say(log, "'%s': %s", o->resume, msg);
+        return 1;
+    }
     return 0;
 }
 

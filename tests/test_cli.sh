@@ -25,6 +25,15 @@ $SIM --L 1e400 >"$T/out" 2>"$T/err"; rc=$?
 check "[ $rc -eq 2 ] && grep -q -- \"--L: '1e400' is beyond the range of a double\" '$T/err'" "--L 1e400: exit $rc, $(cat "$T/err")"
 $SIM --dt 1e-320 >"$T/out" 2>"$T/err"; rc=$?
 check "[ $rc -eq 2 ] && ! grep -q 'needs a number' '$T/err' && [ -s '$T/err' ]" "--dt 1e-320: exit $rc, $(cat "$T/err")"
+# a bulk with fewer layers than the measurement's fits need is refused before the run
+# (--layers 8, a point of a sweep), and on --resume (they had run to their end and
+# failed there: "measurement failed: invalid configuration or argument")
+$SIM --layers 8 >"$T/out" 2>"$T/err"; rc=$?
+check "[ $rc -eq 2 ] && [ ! -s '$T/out' ] && grep -q 'the bulk (--bulk 0.5) holds 4 of the 8 layers; its fits need at least 5' '$T/err'" \
+      "--layers 8: exit $rc, $(cat "$T/err")"
+printf -- '--N2 2000 --N1 200 --bulk 0.02 --name thin\n' >"$T/thin.pts"
+$SIM --sweep "$T/thin.pts" --out "$T/thin" --dry-run >"$T/out" 2>"$T/err"; rc=$?
+check "[ $rc -eq 2 ] && grep -q 'holds 3 of the 163 layers' '$T/err'" "a sweep point with a thin bulk: exit $rc, $(cat "$T/err")"
 # an empty file name (--profiles '' had run to its end, then failed on it)
 for f in --profiles --checkpoint --resume --sweep --out; do
     $SIM --N2 2000 --N1 0 --t-transient 0.3 --t-average 1 --batches 4 --quiet $f '' >"$T/out" 2>"$T/err"; rc=$?
@@ -106,6 +115,9 @@ if [ -s "$T/ck2" ]; then
 else
     bad "no periodic checkpoint was written before SIGKILL"
 fi
+$SIM --resume "$T/ck" --bulk 0.02 --quiet >"$T/out" 2>"$T/err"; rc=$?
+check "[ $rc -eq 1 ] && [ ! -s '$T/out' ] && grep -q \"'$T/ck': the bulk (--bulk 0.02) holds 3 of the 163 layers\" '$T/err'" \
+      "--resume with a thin --bulk: exit $rc, $(cat "$T/err")"
 # a run that checkpoints often and ends normally leaves its checkpoint and no FILE.tmp
 $SIM $SMALL_CK --checkpoint "$T/ck3" --checkpoint-every 0.05 >/dev/null 2>"$T/err"; rc=$?
 check "[ $rc -eq 0 ] && [ -s '$T/ck3' ] && [ ! -e '$T/ck3.tmp' ]" "checkpoints written atomically: exit $rc, $(ls "$T" | grep ck3)"

@@ -766,6 +766,42 @@ static void test_gas_only_measurement(void)
     }
 }
 
+/* couette_dsmc_bulk_layers counts the layers the measurement uses (layers_used), and a
+   bulk below COUETTE_DSMC_BULK_MIN of them is what measure refuses (a host checks it
+   before the run: couette-sim had run such systems to their end, then failed) */
+static void test_bulk_layers(void)
+{
+    static const double fr[] = {1.0, 0.5, 0.37, 0.1, 0.031, 1e-300};
+    static const int layers[] = {8, 9, 10, 163};
+    couette_dsmc_config c;
+    int i, j;
+    g_group = "measurement";
+    couette_dsmc_config_default(&c);
+    CHECK(couette_dsmc_bulk_layers(0, 0.5) == -1 && couette_dsmc_bulk_layers(&c, 0) == -1 &&
+          couette_dsmc_bulk_layers(&c, 1.5) == -1 && couette_dsmc_bulk_layers(&c, NAN) == -1, "bulk layers: bad arguments");
+    c.N2 = 2000; c.N1 = 200; c.t_transient = 0.3; c.t_average = 0.6; c.batches = 2;
+    for (j = 0; j < 4; ++j) {
+        couette_dsmc *s;
+        void *mem;
+        c.layers = layers[j];
+        s = make(&c, &mem);
+        if (!s) { CHECK(0, "init"); return; }
+        run_all(s);
+        for (i = 0; i < 6; ++i) {
+            couette_dsmc_bulk b;
+            const int n = couette_dsmc_bulk_layers(&c, fr[i]), st = couette_dsmc_measure(s, fr[i], &b);
+            CHECK(n >= 0 && (n >= COUETTE_DSMC_BULK_MIN ? st == COUETTE_DSMC_OK && b.layers_used == n : st == COUETTE_DSMC_EINVAL),
+                  "%d layers, bulk %g: %d layers, measure status %d (%d used)", layers[j], fr[i], n, st,
+                  st == COUETTE_DSMC_OK ? b.layers_used : -1);
+        }
+        free(mem);
+    }
+    c.layers = 9;
+    CHECK(couette_dsmc_bulk_layers(&c, 0.5) == 5, "9 layers, half the channel: 5");
+    c.layers = 8;
+    CHECK(couette_dsmc_bulk_layers(&c, 0.5) == 4, "8 layers, half the channel: 4");
+}
+
 /* Homogeneous cooling state: no walls (periodic), U = 0. The drag gives
    dT/dt = -zeta* nu2 T with nu2 = sqrt(2T) (n = n-bar), i.e. Haff's law
    T(t) = T0 / (1 + zeta0 t/2)^2, zeta0 = zeta* nu2(T0); relaxation conserves T on
@@ -1739,6 +1775,7 @@ int main(int argc, char **argv)
     test_draw_factor();
     test_relaxation_rate();
     test_gas_only_measurement();
+    test_bulk_layers();
     test_haff();
     test_determinism_and_checkpoints();
     test_alignment();
