@@ -227,7 +227,8 @@ COUETTE_DSMC_DEF int couette_dsmc_instant(const couette_dsmc *sim, int species, 
    error estimate (err = 0: the spreads, and a single run with fewer than 4 finished
    batches, which leaves no block level to the jackknife). Status: EINVAL for a NULL argument, a
    bulk_fraction outside (0, 1] or a bulk of fewer than 5 layers (the degree-4 fits);
-   ESTATE before the first batch has finished. */
+   ESTATE before the first batch has finished, or where a bulk layer has no sample of
+   the gas at all (too few particles for the layers: N2 = 20 in 163 layers). */
 typedef struct { double value, err; int ok, err_ok; } couette_dsmc_estimate;
 typedef struct {
     couette_dsmc_estimate a, gamma, chi, n1_n2;
@@ -513,7 +514,9 @@ COUETTE_DSMC_DEF const char *couette_dsmc_strerror(int status)
     case COUETTE_DSMC_EINVAL: return "invalid configuration or argument";
     case COUETTE_DSMC_ENOMEM: return "the memory given is smaller than couette_dsmc_memory_size()";
     case COUETTE_DSMC_EFORMAT: return "not a couette_dsmc checkpoint of this format version, truncated, or corrupted";
-    case COUETTE_DSMC_ESTATE: return "not possible in the current state (no finished averaging batch yet?)";
+    case COUETTE_DSMC_ESTATE:
+        return "not possible in the current state (no finished averaging batch yet, or, for a measurement, a bulk "
+               "layer without any sample of the gas: too few particles for the layers)";
     default: return "unknown couette_dsmc status code";
     }
 }

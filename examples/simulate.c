@@ -923,6 +923,11 @@ static int print_summary(FILE *out, FILE *log, const couette_dsmc_config *c, con
     couette_impurity th;
     const char *why;
     int st = couette_dsmc_measure_replicas(c, blocks, R, bulk, &b), have;
+    if (st == COUETTE_DSMC_ESTATE) {   /* (every batch has finished here) */
+        say(log, "measurement failed: a bulk layer has no sample of the gas (%ld particles in %d layers): more "
+            "particles, fewer layers or a longer average", c->N2, c->layers);
+        return 1;
+    }
     if (st != COUETTE_DSMC_OK) {
         say(log, "measurement failed: %s", couette_dsmc_strerror(st));
         return 1;

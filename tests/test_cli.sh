@@ -34,6 +34,11 @@ check "[ $rc -eq 2 ] && [ ! -s '$T/out' ] && grep -q 'the bulk (--bulk 0.5) hold
 printf -- '--N2 2000 --N1 200 --bulk 0.02 --name thin\n' >"$T/thin.pts"
 $SIM --sweep "$T/thin.pts" --out "$T/thin" --dry-run >"$T/out" 2>"$T/err"; rc=$?
 check "[ $rc -eq 2 ] && grep -q 'holds 3 of the 163 layers' '$T/err'" "a sweep point with a thin bulk: exit $rc, $(cat "$T/err")"
+# a bulk layer the gas never visited (20 particles in 163 layers): the measurement's
+# reason, not "no finished averaging batch yet?", which it had said after a whole run
+$SIM --N2 20 --N1 0 --t-transient 0.3 --t-average 1 --batches 4 --quiet >"$T/out" 2>"$T/err"; rc=$?
+check "[ $rc -eq 1 ] && grep -q 'a bulk layer has no sample of the gas (20 particles in 163 layers)' '$T/err'" \
+      "a gas too sparse for its layers: exit $rc, $(cat "$T/err")"
 # an empty file name (--profiles '' had run to its end, then failed on it)
 for f in --profiles --checkpoint --resume --sweep --out; do
     $SIM --N2 2000 --N1 0 --t-transient 0.3 --t-average 1 --batches 4 --quiet $f '' >"$T/out" 2>"$T/err"; rc=$?

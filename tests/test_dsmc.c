@@ -800,6 +800,17 @@ static void test_bulk_layers(void)
     CHECK(couette_dsmc_bulk_layers(&c, 0.5) == 5, "9 layers, half the channel: 5");
     c.layers = 8;
     CHECK(couette_dsmc_bulk_layers(&c, 0.5) == 4, "8 layers, half the channel: 4");
+    {   /* a bulk layer the gas never visits: ESTATE (as documented) */
+        couette_dsmc *s;
+        void *mem;
+        couette_dsmc_bulk b;
+        c.layers = 163; c.N2 = 20; c.N1 = 0;
+        s = make(&c, &mem);
+        if (!s) { CHECK(0, "init"); return; }
+        run_all(s);
+        CHECK(couette_dsmc_measure(s, 0.5, &b) == COUETTE_DSMC_ESTATE, "20 particles in 163 layers: ESTATE");
+        free(mem);
+    }
 }
 
 /* Homogeneous cooling state: no walls (periodic), U = 0. The drag gives
