@@ -128,6 +128,7 @@ static int coefficients_main(int argc, char **argv)
     couette_system s = {3, 0.9, -1.0, 1.0, 1.0};
     int npts = -1, kind = 0; /* 0: a, 1: a^2, 2: gamma */
     int gas_only = 0, info = 0, i, failures = 0, thresholds = 0;
+    const char *points_flag = 0;   /* the one option that gave the points */
 
     for (i = 1; i < argc; ++i) {
         const char *o = argv[i], *v = i + 1 < argc ? argv[i + 1] : 0;
@@ -138,6 +139,17 @@ static int coefficients_main(int argc, char **argv)
         if (!strcmp(o, "--info")) { info = 1; continue; }
         if (!v) { fprintf(stderr, "coefficients: %s needs a value (see --help)\n", o); return 2; }
         ++i;
+        if (!strcmp(o, "--a") || !strcmp(o, "--a2") || !strcmp(o, "--gamma") || !strcmp(o, "--thresholds") ||
+            !strcmp(o, "--a-range") || !strcmp(o, "--a2-range")) {
+            /* one of them: a second had replaced the first's points silently, and
+               --thresholds A:B:N --a X had printed thresholds at alpha = X */
+            if (points_flag) {
+                fprintf(stderr, "coefficients: %s after %s: give the points once (one of --a, --a2, --gamma, --a-range, "
+                        "--a2-range, --thresholds)\n", o, points_flag);
+                return 2;
+            }
+            points_flag = o;
+        }
         if (!strcmp(o, "--d")) {
             if (!parse_double(v, &x) || (x != 2 && x != 3)) { fprintf(stderr, "coefficients: --d must be 2 or 3\n"); return 2; }
             s.d = (int)x;

@@ -71,7 +71,7 @@ check "[ $rc -eq 0 ] && awk -F'\t' 'NR == 2 { v = \$1 } END { exit !(NR == 2 && 
       "--a 1e-320 (a subnormal): exit $rc, $(head -c 80 "$T/e")"
 
 # usage errors
-for args in "--a 1e400" "--bogus" "--bogus 1" "--d 4" "--d" "--alpha22 abc" "--alpha22 1.5" "--mu -1" "--a 1,x" "--a ''" \
+for args in "--a 1e400" "--thresholds 0.5:1:2 --a 0.7" "--a 1 --a 2" "--a 1 --gamma 0.1" "--a-range 1:2:3 --a2 1" "--bogus" "--bogus 1" "--d 4" "--d" "--alpha22 abc" "--alpha22 1.5" "--mu -1" "--a 1,x" "--a ''" \
             "--a-range 1:2:0" "--a-range 1:2" "--a2-range 1:2:2.5" "--thresholds 0:1" \
             "--alpha22 nan" "--mu inf" "--omega 0" "--a nan,1" "--a 1,inf" "--a-range 0:inf:3" "--gamma -inf" \
             "--thresholds nan:1:2"; do
