@@ -2196,20 +2196,21 @@ static void couette_dsmc__derived(const couette_dsmc_config *c, couette_dsmc *s)
     s->steps_total = s->steps_transient + s->steps_batch * c->batches;
 }
 
-/* Boltzmann mode: the first guess of the running g_max of a cell, gas-gas (sp = 2)
-   or impurity-gas (sp = 1); g_max only grows from it */
 /* The build's ABI, as an image records it in the high 32 bits of its version word (0
    in images of builds before it; the low 32 bits are the format version): the state
    header's size and the offset of its array offsets, which differ wherever a long, a
    size_t, a pointer or the alignment of a 64-bit type differ (ILP32, LP64, LLP64).
    magic, version and block_size are 64-bit words at bytes 0, 8 and 16 in every ABI,
    so a build reads another's tag; without it a 32-bit build read a 64-bit image's
-   configuration at the wrong offsets and named the first field that looked invalid. */
+   configuration at the wrong offsets and named the first field that looked invalid.
+   (Bit 31 is set: a tag is never 0.) */
 static uint64_t couette_dsmc__abi(void)
 {
     return (uint64_t)1 << 31 | (uint64_t)(sizeof(couette_dsmc) & 0x7fff) << 16 | (uint64_t)(offsetof(couette_dsmc, off_p) & 0xffff);
 }
 
+/* Boltzmann mode: the first guess of the running g_max of a cell, gas-gas (sp = 2)
+   or impurity-gas (sp = 1); g_max only grows from it */
 static double couette_dsmc__gmax0(const couette_dsmc_config *c, int sp)
 {
     return sp == 2 ? 6.0 * COUETTE_DSMC_SQRT(2.0 * COUETTE_DSMC__TW)
