@@ -1082,17 +1082,23 @@ static void set_free(set *s)
     pthread_cond_destroy(&s->cv);
 }
 
-/* replica 0's snapshots against its first state (as the single run always did) */
+/* replica 0's snapshots against its first state (as the single run always did): at
+   the step nearest each time; a time up to the run's nominal end (t-transient +
+   t-average) that rounds past its last step takes the last one (the steps round each
+   part: --t-transient 0.3 --t-average 1 --batches 4 at dt 0.003 end at t = 1.296, and
+   --snapshot 1.3 had been refused as "after the end of the run (1.3)") */
 static void snap_plan(set *s, const couette_dsmc *sim)
 {
+    const long last = couette_dsmc_total_steps(sim);
     int si;
     for (si = 0; si < s->nsnap; ++si) {
         double st = s->snap[si].t / s->c.dt + 0.5;
         s->snap[si].step = st < 9e18 ? (long)st : LONG_MAX;
+        if (s->snap[si].step > last && s->snap[si].t <= s->c.t_transient + s->c.t_average) s->snap[si].step = last;
         s->snap[si].done = s->snap[si].step < couette_dsmc_step_count(sim);
-        if (s->snap[si].step > couette_dsmc_total_steps(sim)) {
-            say(s->log, "snapshot time %g is after the end of the run (%g); not written", s->snap[si].t,
-                s->c.t_transient + s->c.t_average);
+        if (s->snap[si].step > last) {
+            say(s->log, "snapshot time %g is after the end of the run (t = %g, step %ld); not written", s->snap[si].t,
+                (double)last * s->c.dt, last);
             s->snap[si].done = 1;
         } else if (s->snap[si].done) {
             say(s->log, "snapshot time %g is before the resumed state; not written", s->snap[si].t);

@@ -163,6 +163,14 @@ fi
 $SIM --resume "$T/h.ckpt" --alpha22 0.5 --L 4 --quiet >"$T/out" 2>"$T/err"; rc=$?
 check "[ $rc -eq 0 ] && cmp -s '$T/h.tsv' '$T/out' && grep -q 'system flags are ignored' '$T/err'" \
       "--resume with system flags: exit $rc, $(cat "$T/err")"
+# a snapshot at the run's nominal end, which its rounded steps end before (t = 1.296
+# for 0.3 + 1 at dt 0.003, 4 batches): the last step's state (it had been refused as
+# "after the end of the run (1.3)"); one past it is said with the run's real end
+$SIM --N2 2000 --N1 200 --t-transient 0.3 --t-average 1 --batches 4 --quiet --snapshot "1.3:$T/end.tsv" \
+     --snapshot "1.31:$T/past.tsv" >"$T/out" 2>"$T/err"; rc=$?
+check "[ $rc -eq 0 ] && head -n 1 '$T/end.tsv' | grep -q '^# t = 1.296' && [ ! -e '$T/past.tsv' ] \
+       && grep -q 'snapshot time 1.31 is after the end of the run (t = 1.296, step 432); not written' '$T/err'" \
+      "--snapshot at the nominal end and past it: exit $rc, $(cat "$T/err"), $(head -n 1 "$T/end.tsv" 2>&1)"
 # a snapshot time before the resumed state: said, not written
 $SIM --resume "$T/h.ckpt" --snapshot "0.1:$T/early.tsv" --quiet >"$T/out" 2>"$T/err"; rc=$?
 check "[ $rc -eq 0 ] && [ ! -e '$T/early.tsv' ] && grep -q 'before the resumed state; not written' '$T/err'" \
