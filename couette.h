@@ -2648,8 +2648,8 @@ static int couette__imp_bracket(couette__improot *r, double x, double fx, double
             return COUETTE_OK;
         }
         {
-            double sec = (fx - fp) / (x - xp), nstep = sec != 0 ? -1.2 * fx / sec : 0.0;   /* no 1/0 */
-            if (!(sec != 0) || (nstep > 0) != (step > 0)) nstep = 2.0 * step;
+            double sec = (fx - fp) / (x - xp), nstep = sec != 0 ? -1.2 * fx / sec : 2.0 * step;   /* no 1/0 */
+            if ((nstep > 0) != (step > 0)) nstep = 2.0 * step;
             if (COUETTE_FABS(nstep) > 4.0 * COUETTE_FABS(step)) nstep = 4.0 * step;
             if (COUETTE_FABS(nstep) < 0.25 * COUETTE_FABS(step)) nstep = 0.25 * step;
             step = nstep;

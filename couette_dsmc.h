@@ -2390,6 +2390,13 @@ static double couette_dsmc__src_centre(const couette_dsmc__src *q, int I)
     return -0.5 * q->c->L + (I + 0.5) * q->dy;
 }
 
+/* whether layer I is in the bulk of half-width hb = frac L/2 (its centre within it):
+   the measurement's layers, and what couette_dsmc_bulk_layers counts */
+static int couette_dsmc__in_bulk(const couette_dsmc__src *q, int I, double hb)
+{
+    return COUETTE_DSMC_FABS(couette_dsmc__src_centre(q, I)) <= hb;
+}
+
 typedef struct {
     double n, u[3], vv[3][3], v2v[2], v2;   /* density, means of v, v v, v^2 v, v^2 */
     double cnt;
@@ -2632,7 +2639,7 @@ static int couette_dsmc__impurity_everywhere(const couette_dsmc__src *s, double 
     int I;
     if (s->c->N1 == 0) return 0;
     for (I = 0; I < s->c->layers; ++I)
-        if (COUETTE_DSMC_FABS(couette_dsmc__src_centre(s, I)) <= hb && !couette_dsmc__raw_cells(s, 1, I, I + 1, &r))
+        if (couette_dsmc__in_bulk(s, I, hb) && !couette_dsmc__raw_cells(s, 1, I, I + 1, &r))
             return 0;
     return 1;
 }
@@ -2663,7 +2670,7 @@ static int couette_dsmc__bulk_values(const couette_dsmc__src *s, double frac, do
         for (I = 0; I < M; ++I) {
             couette_dsmc__bl L;
             double sc, yc = couette_dsmc__src_centre(s, I);
-            int inbulk = COUETTE_DSMC_FABS(yc) <= hb;
+            int inbulk = couette_dsmc__in_bulk(s, I, hb);
             if (!couette_dsmc__bulk_layer(s, I, with1 && pass == 3 && inbulk, &L)) return COUETTE_DSMC_ESTATE;
             /* s(y) = int_0^y nu2 dy', trapezoid-free: nu2 is constant over a layer */
             if (pass == 0 && yc - 0.5 * s->dy < 0 && yc + 0.5 * s->dy >= 0) s0 = sacc + L.nu2 * (0.5 * s->dy - yc);
@@ -2915,7 +2922,7 @@ COUETTE_DSMC_DEF int couette_dsmc_bulk_layers(const couette_dsmc_config *c, doub
     int I, n = 0;
     if (!c || couette_dsmc_config_check(c, 0, 0) != COUETTE_DSMC_OK || !(frac > 0 && frac <= 1)) return -1;
     couette_dsmc__src_init(&q, c, 0, 0, 0);
-    for (I = 0; I < c->layers; ++I) n += COUETTE_DSMC_FABS(couette_dsmc__src_centre(&q, I)) <= 0.5 * frac * c->L;
+    for (I = 0; I < c->layers; ++I) n += couette_dsmc__in_bulk(&q, I, 0.5 * frac * c->L);
     return n;
 }
 
@@ -3159,7 +3166,8 @@ static int couette_dsmc__check_header(const void *buf, size_t size, couette_dsmc
 {
     char why[128];
     size_t need;
-    uint64_t h;
+    uint64_t h, tag;
+    const uint64_t own = couette_dsmc__abi();
     if (!buf) return couette_dsmc__why(msg, len, COUETTE_DSMC_EFORMAT, "no image");
     if (size < sizeof *hdr + 8)
         return couette_dsmc__why(msg, len, COUETTE_DSMC_EFORMAT, "%llu bytes: shorter than a checkpoint header (truncated?)",
@@ -3174,13 +3182,14 @@ static int couette_dsmc__check_header(const void *buf, size_t size, couette_dsmc
     if ((hdr->version & 0xffffffffu) != COUETTE_DSMC_FORMAT_VERSION)
         return couette_dsmc__why(msg, len, COUETTE_DSMC_EFORMAT, "format version %llu, this code reads version %d",
                                  (unsigned long long)(hdr->version & 0xffffffffu), COUETTE_DSMC_FORMAT_VERSION);
-    if (hdr->version >> 32 && hdr->version >> 32 != couette_dsmc__abi())
+    tag = hdr->version >> 32;
+    if (tag && tag != own)
         return couette_dsmc__why(msg, len, COUETTE_DSMC_EFORMAT,
                                  "written by a build of another ABI (state header of %u bytes, offsets from byte %u; "
                                  "here %u and %u: 32- against 64-bit, or another long): images are native, load it "
                                  "with a build for its writer's platform",
-                                 (unsigned)(hdr->version >> 48 & 0x7fff), (unsigned)(hdr->version >> 32 & 0xffff),
-                                 (unsigned)(couette_dsmc__abi() >> 16 & 0x7fff), (unsigned)(couette_dsmc__abi() & 0xffff));
+                                 (unsigned)(tag >> 16 & 0x7fff), (unsigned)(tag & 0xffff), (unsigned)(own >> 16 & 0x7fff),
+                                 (unsigned)(own & 0xffff));
     if (couette_dsmc_config_check(&hdr->cfg, why, sizeof why) != COUETTE_DSMC_OK)
         return couette_dsmc__why(msg, len, COUETTE_DSMC_EFORMAT, "invalid configuration: %s", why);
     need = couette_dsmc__layout(&hdr->cfg, 0);

@@ -1686,12 +1686,16 @@ static char *pending_path(const char *path)
     int hops;
     for (hops = 0; p && buf && hops < 40 && lstat(p, &st) == 0 && S_ISLNK(st.st_mode); ++hops) {
         const ssize_t n = readlink(p, buf, CAP);
-        char *next, *d;
+        char *next;
         if (n <= 0 || n >= CAP) break;            /* (unreadable or too long: the link's own name) */
         buf[n] = '\0';
-        d = buf[0] == '/' ? 0 : dir_of(p);
-        next = buf[0] == '/' ? str_cat3(buf, "", "") : (d ? str_cat3(d, "/", buf) : 0);
-        free(d);
+        if (buf[0] == '/') {
+            next = str_cat3(buf, "", "");
+        } else {                                  /* relative to the link's directory */
+            char *d = dir_of(p);
+            next = d ? str_cat3(d, "/", buf) : 0;
+            free(d);
+        }
         free(p);
         p = next;
     }
