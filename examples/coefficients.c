@@ -39,7 +39,8 @@ static void usage(FILE *f)
         "  --gamma LIST      thermal curvatures gamma (a follows from (III.9))\n"
         "  --thresholds A:B:N  instead: N values of alpha22 from A to B, columns alpha a_th\n"
         "                    a_min gamma_min a_th_ns_model a_th_ns_hard_spheres (Fig. 2;\n"
-        "                    the NS estimates are documented in couette.h)\n"
+        "                    the NS estimates are documented in couette.h); of the\n"
+        "                    other options only --d goes with it\n"
         "other:\n"
         "  --gas             host gas columns only\n"
         "  --info            print a_th, a_min, gamma_min on stderr\n"
@@ -129,12 +130,16 @@ static int coefficients_main(int argc, char **argv)
     int npts = -1, kind = 0; /* 0: a, 1: a^2, 2: gamma */
     int gas_only = 0, info = 0, i, failures = 0, thresholds = 0;
     const char *points_flag = 0;   /* the one option that gave the points */
+    const char *not_thresholds = 0;   /* the first option that --thresholds would ignore */
 
     for (i = 1; i < argc; ++i) {
         const char *o = argv[i], *v = i + 1 < argc ? argv[i + 1] : 0;
         double x;
         if (!strcmp(o, "--help") || !strcmp(o, "-h")) { usage(stdout); return 0; }
         if (!strcmp(o, "--version")) { printf("couette %s\n", COUETTE_VERSION_STRING); return 0; }
+        if (!strcmp(o, "--gas") || !strcmp(o, "--info") || !strcmp(o, "--alpha22") || !strcmp(o, "--alpha12") ||
+            !strcmp(o, "--mu") || !strcmp(o, "--omega"))
+            if (!not_thresholds) not_thresholds = o;
         if (!strcmp(o, "--gas")) { gas_only = 1; continue; }
         if (!strcmp(o, "--info")) { info = 1; continue; }
         if (!v) { fprintf(stderr, "coefficients: %s needs a value (see --help)\n", o); return 2; }
@@ -177,6 +182,11 @@ static int coefficients_main(int argc, char **argv)
         }
     }
     if (s.alpha12 < 0) s.alpha12 = s.alpha22;
+    if (thresholds && not_thresholds) {   /* (they had been ignored, silently) */
+        fprintf(stderr, "coefficients: %s has no effect with --thresholds (its rows depend on d and alpha22 only, "
+                "and the range gives alpha22)\n", not_thresholds);
+        return 2;
+    }
     if (thresholds) {
         printf("alpha\ta_th\ta_min\tgamma_min\ta_th_ns_model\ta_th_ns_hard_spheres\n");
         for (i = 0; i < npts; ++i) {

@@ -70,6 +70,13 @@ $CO --a 1e-320 >"$T/o" 2>"$T/e"; rc=$?
 check "[ $rc -eq 0 ] && awk -F'\t' 'NR == 2 { v = \$1 } END { exit !(NR == 2 && v ~ /^9\\.999[0-9]*e-321\$/) }' '$T/o'" \
       "--a 1e-320 (a subnormal): exit $rc, $(head -c 80 "$T/e")"
 
+# --thresholds with an option it would ignore: exit 2 naming it (each had been ignored, exit 0)
+for o in "--gas" "--info" "--alpha22 0.7" "--alpha12 0.5" "--mu 2" "--omega 3"; do
+    $CO --thresholds 0.5:1:2 $o >"$T/o" 2>"$T/e"; rc=$?
+    check "[ $rc -eq 2 ] && grep -q -- '${o%% *} has no effect with --thresholds' '$T/e' && [ ! -s '$T/o' ]" \
+          "--thresholds with $o: exit $rc, $(head -c 80 "$T/e")"
+done
+
 # usage errors
 for args in "--a 1e400" "--thresholds 0.5:1:2 --a 0.7" "--a 1 --a 2" "--a 1 --gamma 0.1" "--a-range 1:2:3 --a2 1" "--bogus" "--bogus 1" "--d 4" "--d" "--alpha22 abc" "--alpha22 1.5" "--mu -1" "--a 1,x" "--a ''" \
             "--a-range 1:2:0" "--a-range 1:2" "--a2-range 1:2:2.5" "--thresholds 0:1" \
