@@ -416,6 +416,34 @@ static int whole(const char *flag, const char *v, double lo, double hi, long *n,
     return 1;
 }
 
+/* an int field of the configuration (*field, inside *c) from flag's value. A whole
+   number beyond an int's range is refused with the library's reason for the field at
+   the int's end on that side, i.e. with the field's range ("layers must be in [1,
+   1e7]"; it had been "must be in [-2147483648, 2147483647]", the int's), or with the
+   int's where the library would take that end (sample_every at INT_MAX) */
+static int int_flag(const char *flag, const char *v, const couette_dsmc_config *c, int *field, char *msg, size_t len)
+{
+    double x;
+    char b[48], cm[200];
+    couette_dsmc_config probe;
+    if (!num(flag, v, &x, msg, len)) return 0;
+    if (x != floor(x) || x - x != 0) {
+        failf(msg, len, "%s needs a whole number, got '%s'", flag, shown(v, b, sizeof b));
+        return 0;
+    }
+    if (x >= INT_MIN && x <= INT_MAX) {
+        *field = (int)x;
+        return 1;
+    }
+    couette_dsmc_config_default(&probe);
+    *(int *)((char *)&probe + ((const char *)field - (const char *)c)) = x < 0 ? INT_MIN : INT_MAX;
+    if (couette_dsmc_config_check(&probe, cm, sizeof cm) != COUETTE_DSMC_OK)
+        failf(msg, len, "%s '%s': %s", flag, shown(v, b, sizeof b), cm);
+    else
+        failf(msg, len, "%s must be in [%d, %d], got '%s'", flag, INT_MIN, INT_MAX, shown(v, b, sizeof b));
+    return 0;
+}
+
 static int name_ok(const char *s)
 {
     size_t i, n = strlen(s);
@@ -522,12 +550,11 @@ static int parse_options(int argc, char **argv, int from, options *o, char *msg,
             if (!whole(f, v, 1, MAX_THREADS, &n, msg, len)) return 2;
             o->threads = (int)n;
         } else if (!strcmp(f, "--d") || !strcmp(f, "--layers") || !strcmp(f, "--batches") || !strcmp(f, "--sample-every")) {
-            if (!whole(f, v, INT_MIN, INT_MAX, &n, msg, len)) return 2;
+            int *field = !strcmp(f, "--d") ? &o->c.d : !strcmp(f, "--layers") ? &o->c.layers
+                       : !strcmp(f, "--batches") ? &o->c.batches : &o->c.sample_every;
+            if (!int_flag(f, v, &o->c, field, msg, len)) return 2;
             ++o->system_flags;
-            if (!strcmp(f, "--d")) o->c.d = (int)n;
-            else if (!strcmp(f, "--layers")) { o->c.layers = (int)n; o->layers_set = 1; }
-            else if (!strcmp(f, "--batches")) o->c.batches = (int)n;
-            else o->c.sample_every = (int)n;
+            if (field == &o->c.layers) o->layers_set = 1;
         } else if (!strcmp(f, "--N2") || !strcmp(f, "--N1")) {
             if (!whole(f, v, -9e18, 9e18, &n, msg, len)) return 2;
             ++o->system_flags;

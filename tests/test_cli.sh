@@ -25,6 +25,17 @@ $SIM --L 1e400 >"$T/out" 2>"$T/err"; rc=$?
 check "[ $rc -eq 2 ] && grep -q -- \"--L: '1e400' is beyond the range of a double\" '$T/err'" "--L 1e400: exit $rc, $(cat "$T/err")"
 $SIM --dt 1e-320 >"$T/out" 2>"$T/err"; rc=$?
 check "[ $rc -eq 2 ] && ! grep -q 'needs a number' '$T/err' && [ -s '$T/err' ]" "--dt 1e-320: exit $rc, $(cat "$T/err")"
+# an int flag beyond an int's range is refused with the field's range, which the
+# library gives (it had been "must be in [-2147483648, 2147483647]", the int's)
+for c in "--layers 1e10|layers must be in [1, 1e7]" "--d -3e9|d must be 2 or 3" \
+         "--batches 2147483648|batches must be in [1, 64]" "--sample-every -1e30|sample_every must be >= 1" \
+         "--sample-every 1e10|--sample-every must be in [-2147483648, 2147483647]"; do
+    args=${c%%|*}; want=${c#*|}
+    $SIM $args >"$T/out" 2>"$T/err"; rc=$?
+    check "[ $rc -eq 2 ] && [ ! -s '$T/out' ] && grep -qF -- '$want' '$T/err'" "$args: exit $rc, $(cat "$T/err")"
+done
+$SIM --layers 2.5 >"$T/out" 2>"$T/err"; rc=$?
+check "[ $rc -eq 2 ] && grep -qF -- \"--layers needs a whole number, got '2.5'\" '$T/err'" "--layers 2.5: exit $rc, $(cat "$T/err")"
 # a bulk with fewer layers than the measurement's fits need is refused before the run
 # (--layers 8, a point of a sweep), and on --resume (they had run to their end and
 # failed there: "measurement failed: invalid configuration or argument")
