@@ -63,9 +63,15 @@ M32     := -m32 -msse2 -mfpmath=sse
 HAVE_M32 ?= $(shell printf 'int main(void){return 0;}\n' | $(CC) $(M32) $(SAN) -x c -o /dev/null - -lm >/dev/null 2>&1 && echo 1)
 ifeq ($(HAVE_M32),1)
 TESTS += $(B)/test_c99_m32 $(B)/test_solver_m32_quick $(B)/test_dsmc_m32_quick $(B)/test_manifest_m32 \
-         $(B)/fuzz_checkpoint_m32 tests/test_ckpt_abi.sh
-TESTBINS += $(B)/ckpt_abi $(B)/ckpt_abi_m32
+         $(B)/fuzz_checkpoint_m32 tests/test_ckpt_abi.sh tests/test_cli_m32.sh
+TESTBINS += $(B)/ckpt_abi $(B)/ckpt_abi_m32 $(B)/couette-sim-m32 $(B)/coefficients-m32
 endif
+# the two programs as 32-bit builds (tests/test_cli_m32.sh runs the command-line tests
+# on them; portable SSE2, not $(NATIVE))
+$(B)/couette-sim-m32: examples/simulate.c $(HDR) $(DHDR) | $(B)
+	$(CC) $(CFLAGS) $(M32) -std=c99 $(WARN) -pthread -o $@ $< $(LDLIBS)
+$(B)/coefficients-m32: examples/coefficients.c $(HDR) | $(B)
+	$(CC) $(CFLAGS) $(M32) -std=c99 $(WARN) -o $@ $< $(LDLIBS)
 # a checkpoint between a 64- and a 32-bit build (tests/test_ckpt_abi.sh)
 $(B)/ckpt_abi: tests/ckpt_abi.c $(DHDR) | $(B)
 	$(CC) $(CFLAGS) -std=c99 $(WARN) -o $@ $< $(LDLIBS)
