@@ -62,7 +62,7 @@ TESTS := $(B)/test_c99 $(B)/test_c11 $(B)/test_sanitize $(B)/test_solver $(B)/te
 M32     := -m32 -msse2 -mfpmath=sse
 HAVE_M32 ?= $(shell printf 'int main(void){return 0;}\n' | $(CC) $(M32) $(SAN) -x c -o /dev/null - -lm >/dev/null 2>&1 && echo 1)
 ifeq ($(HAVE_M32),1)
-TESTS += $(B)/test_c99_m32 $(B)/test_solver_m32_quick $(B)/test_dsmc_m32_quick $(B)/test_manifest_m32 \
+TESTS += $(B)/test_c99_m32 $(B)/test_solver_m32_quick $(B)/test_dsmc_m32_sanitize_quick $(B)/test_manifest_m32 \
          $(B)/fuzz_checkpoint_m32 tests/test_ckpt_abi.sh tests/test_cli_m32.sh
 TESTBINS += $(B)/ckpt_abi $(B)/ckpt_abi_m32 $(B)/couette-sim-m32 $(B)/coefficients-m32
 endif
@@ -86,6 +86,10 @@ $(B)/test_solver_m32: tests/test_solver.c tests/solver_data.h tests/check.h $(HD
 	$(CC) $(CFLAGS) $(M32) -std=c99 $(WARN) -o $@ $< $(LDLIBS)
 $(B)/test_dsmc_m32: tests/test_dsmc.c tests/check.h $(HDR) $(DHDR) | $(B)
 	$(CC) $(CFLAGS) $(M32) -std=c99 $(WARN) -o $@ $< $(LDLIBS)
+# make test's: the same under ASan and UBSan, where a long and a size_t of 32 bits can
+# overflow (it had been run so by hand only)
+$(B)/test_dsmc_m32_sanitize: tests/test_dsmc.c tests/check.h $(HDR) $(DHDR) | $(B)
+	$(CC) $(SAN) $(SANFP) -O2 $(M32) -std=c99 $(WARN) -o $@ $< $(LDLIBS)
 $(B)/test_manifest_m32: tests/test_manifest.c tests/check.h examples/simulate.c $(HDR) $(DHDR) | $(B)
 	$(CC) $(CFLAGS) $(M32) -std=c99 $(WARN) -pthread -o $@ $< $(LDLIBS)
 
