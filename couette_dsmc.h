@@ -173,6 +173,13 @@ typedef struct {
 COUETTE_DSMC_DEF void couette_dsmc_config_default(couette_dsmc_config *c);
 /* COUETTE_DSMC_OK, or COUETTE_DSMC_EINVAL with the reason written to msg (if given). */
 COUETTE_DSMC_DEF int couette_dsmc_config_check(const couette_dsmc_config *c, char *msg, size_t msglen);
+/* The steps a run of configuration c takes, each part rounded to whole steps as the
+   run rounds it: *transient before the averaging, *per_batch in each of its batches,
+   *total in all (couette_dsmc_total_steps of the initialized run). Any pointer may be
+   0. COUETTE_DSMC_EINVAL for an invalid configuration (the counts then 0). So that a
+   host need not repeat the rounding (its snapshot times, its cost estimates). */
+COUETTE_DSMC_DEF int couette_dsmc_config_steps(const couette_dsmc_config *c, long *transient, long *per_batch,
+                                               long *total);
 /* Bytes of caller memory the simulation needs (0 for an invalid configuration): the
    state, and up to 63 bytes before it, where it starts at the block's first 64-byte
    boundary (so that memory from plain malloc runs the vector loops at full speed). */
@@ -2186,13 +2193,32 @@ static void couette_dsmc__collide(couette_dsmc *s)
     else couette_dsmc__collide_plain(s);
 }
 
+/* the steps of a checked configuration before the averaging, and in each batch
+   (config_check keeps both, and the total, within a long) */
+static long couette_dsmc__steps_transient(const couette_dsmc_config *c) { return (long)(c->t_transient / c->dt + 0.5); }
+static long couette_dsmc__steps_batch(const couette_dsmc_config *c)
+{
+    return (long)(c->t_average / c->dt / c->batches + 0.5);
+}
+
+COUETTE_DSMC_DEF int couette_dsmc_config_steps(const couette_dsmc_config *c, long *transient, long *per_batch,
+                                               long *total)
+{
+    const int ok = c && couette_dsmc_config_check(c, 0, 0) == COUETTE_DSMC_OK;
+    const long t = ok ? couette_dsmc__steps_transient(c) : 0, b = ok ? couette_dsmc__steps_batch(c) : 0;
+    if (transient) *transient = t;
+    if (per_batch) *per_batch = b;
+    if (total) *total = ok ? t + b * c->batches : 0;
+    return ok ? COUETTE_DSMC_OK : COUETTE_DSMC_EINVAL;
+}
+
 /* the scalars init derives from the configuration (a checkpoint's must equal them) */
 static void couette_dsmc__derived(const couette_dsmc_config *c, couette_dsmc *s)
 {
     s->dy = c->L / c->layers;
     s->m[1] = c->mu; s->m[2] = 1.0;
-    s->steps_transient = (long)(c->t_transient / c->dt + 0.5);
-    s->steps_batch = (long)(c->t_average / c->dt / c->batches + 0.5);
+    s->steps_transient = couette_dsmc__steps_transient(c);
+    s->steps_batch = couette_dsmc__steps_batch(c);
     s->steps_total = s->steps_transient + s->steps_batch * c->batches;
 }
 
@@ -2796,7 +2822,7 @@ static int couette_dsmc__bulk_values(const couette_dsmc__src *s, double frac, do
 /* samples a run takes in batch b (couette_dsmc_advance's rule) */
 static double couette_dsmc__due(const couette_dsmc_config *c, int b)
 {
-    long sb = (long)(c->t_average / c->dt / c->batches + 0.5);   /* steps a batch, as init */
+    long sb = couette_dsmc__steps_batch(c);
     return (double)(((long)(b + 1) * sb) / c->sample_every - ((long)b * sb) / c->sample_every);
 }
 

@@ -621,9 +621,10 @@ static int options_finish(options *o, int from, char *msg, size_t len)
     if (bulk_short(&o->c, o->bulk, msg, len)) return 2;
     {   /* every batch gets a sample iff a batch's steps (as the library counts them) are
            at least sample_every; else the run would end with "measurement failed" */
-        const double sb = floor(o->c.t_average / o->c.dt / o->c.batches + 0.5);
+        long sb = 0;
+        couette_dsmc_config_steps(&o->c, 0, &sb, 0);
         if (sb < o->c.sample_every)
-            return failf(msg, len, "--t-average %g gives %.0f steps a batch (dt %g, %d batches), fewer than --sample-every %d: "
+            return failf(msg, len, "--t-average %g gives %ld steps a batch (dt %g, %d batches), fewer than --sample-every %d: "
                          "the batches would get no samples", o->c.t_average, sb, o->c.dt, o->c.batches, o->c.sample_every);
     }
     return 0;

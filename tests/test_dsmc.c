@@ -766,6 +766,51 @@ static void test_gas_only_measurement(void)
     }
 }
 
+/* couette_dsmc_config_steps gives the steps a run takes, rounded as the run rounds
+   them (couette-sim had repeated the rounding to check a batch's samples): the total is
+   the initialized run's couette_dsmc_total_steps and the steps it advances, in both
+   models, where the parts round up, down and at halves */
+static void test_config_steps(void)
+{
+    static const double tt[] = {0.3, 0.1001, 0.0, 0.0044, 0.3},  ta[] = {0.6, 0.05, 0.0, 0.0467, 1.0};
+    static const double dts[] = {0.003, 0.002, 0.003, 0.002, 0.00299};
+    static const int nb[] = {2, 3, 1, 4, 7};
+    couette_dsmc_config c;
+    long t = -1, b = -1, n = -1;
+    int i, md;
+    g_group = "steps";
+    couette_dsmc_config_default(&c);
+    CHECK(couette_dsmc_config_steps(0, &t, &b, &n) == COUETTE_DSMC_EINVAL && t == 0 && b == 0 && n == 0,
+          "no configuration: EINVAL, counts 0 (%ld %ld %ld)", t, b, n);
+    c.dt = -1;
+    t = b = n = -1;
+    CHECK(couette_dsmc_config_steps(&c, &t, &b, &n) == COUETTE_DSMC_EINVAL && t == 0 && b == 0 && n == 0,
+          "an invalid configuration: EINVAL, counts 0 (%ld %ld %ld)", t, b, n);
+    couette_dsmc_config_default(&c);
+    CHECK(couette_dsmc_config_steps(&c, 0, 0, 0) == COUETTE_DSMC_OK, "null outputs");
+    CHECK(couette_dsmc_config_steps(&c, &t, &b, &n) == COUETTE_DSMC_OK && t == 16667 && b == 1042 && n == t + 64 * b,
+          "the default (Fig. 3) system: %ld + 64 x %ld = %ld steps", t, b, n);
+    c.N2 = 300; c.N1 = 30;
+    for (md = 0; md < 2; ++md)
+        for (i = 0; i < 5; ++i) {
+            couette_dsmc *s;
+            void *mem;
+            long done = 0, k;
+            c.model = md ? COUETTE_DSMC_BOLTZMANN : COUETTE_DSMC_KINETIC;
+            c.t_transient = tt[i]; c.t_average = ta[i]; c.dt = dts[i]; c.batches = nb[i]; c.sample_every = 1;
+            if (couette_dsmc_config_steps(&c, &t, &b, &n) != COUETTE_DSMC_OK || !(s = make(&c, &mem))) {
+                CHECK(0, "case %d: config_steps or init", i);
+                continue;
+            }
+            while ((k = couette_dsmc_advance(s, 1000)) > 0) done += k;
+            CHECK(n == t + nb[i] * b && n == couette_dsmc_total_steps(s) && done == n &&
+                  t == (long)floor(tt[i] / dts[i] + 0.5) && b == (long)floor(ta[i] / dts[i] / nb[i] + 0.5),
+                  "%s, t %g + %g at dt %g in %d batches: %ld + %d x %ld = %ld steps, the run's %ld, advanced %ld",
+                  md ? "Boltzmann" : "kinetic", tt[i], ta[i], dts[i], nb[i], t, nb[i], b, n, couette_dsmc_total_steps(s), done);
+            free(mem);
+        }
+}
+
 /* couette_dsmc_bulk_layers counts the layers the measurement uses (layers_used), and a
    bulk below COUETTE_DSMC_BULK_MIN of them is what measure refuses (a host checks it
    before the run: couette-sim had run such systems to their end, then failed) */
@@ -1787,6 +1832,7 @@ int main(int argc, char **argv)
     test_relaxation_rate();
     test_gas_only_measurement();
     test_bulk_layers();
+    test_config_steps();
     test_haff();
     test_determinism_and_checkpoints();
     test_alignment();
