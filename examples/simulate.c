@@ -24,6 +24,7 @@
 #include "../couette_dsmc.h"
 
 #include <errno.h>
+#include <fcntl.h>
 #include <float.h>
 #include <limits.h>
 #include <math.h>
@@ -276,13 +277,40 @@ static int same_file(const char *a, const char *b)
     return stat(a, &x) == 0 && stat(b, &y) == 0 && x.st_dev == y.st_dev && x.st_ino == y.st_ino;
 }
 
+/* fopen for the program's own files that never waits on a FIFO deaf to signals (the
+   handler's SA_RESTART had made fopen of a FIFO without its other end wait for ever,
+   SIGINT and SIGTERM only setting g_stop): for reading ("rb") it opens at once, and
+   read_file then refuses what is not a regular file; for writing ("w", "a", "wb") a
+   FIFO without a reader is waited for in steps of 50 ms until one comes or a stop is
+   requested (errno EINTR). excl (writing): a new file only (O_EXCL). */
+static FILE *open_file(const char *path, const char *mode, int excl)
+{
+    const int rd = mode[0] == 'r';
+    const int flags = rd ? O_RDONLY : O_WRONLY | O_CREAT | (excl ? O_EXCL : 0) | (mode[0] == 'a' ? O_APPEND : O_TRUNC);
+    int fd, fl, e;
+    FILE *f;
+    while ((fd = open(path, flags | O_NONBLOCK, 0666)) < 0 && !rd && errno == ENXIO) {   /* (no reader yet) */
+        if (stop_requested()) { errno = EINTR; return 0; }
+        msleep(50);
+    }
+    if (fd < 0) return 0;
+    if ((fl = fcntl(fd, F_GETFL)) == -1 || fcntl(fd, F_SETFL, fl & ~O_NONBLOCK) == -1 || !(f = fdopen(fd, mode))) {
+        e = errno;
+        close(fd);
+        errno = e;
+        return 0;
+    }
+    return f;
+}
+
 /* atomically: write FILE.tmp, flush to disk, rename over FILE */
 static int write_atomic(const char *path, const void *buf, size_t n, FILE *log, const char *what)
 {
     char *tmp = str_cat3(path, ".tmp", "");
     FILE *f;
     int ok = 0, err = ENOMEM;
-    if (tmp && (f = fopen(tmp, "wb")) != 0) {
+    /* FILE.tmp a new file: not a FIFO, nor a link whose target would be written */
+    if (tmp && (unlink(tmp) == 0 || errno == ENOENT) && (f = open_file(tmp, "wb", 1)) != 0) {
         ok = fwrite(buf, 1, n, f) == n && fflush(f) == 0 && fsync(fileno(f)) == 0;
         err = errno;
         ok = (fclose(f) == 0) && ok;
@@ -313,7 +341,7 @@ static int save_checkpoint(const char *path, const couette_dsmc *sim, FILE *log)
    allocate memory") */
 static void *read_file(const char *path, size_t *size)
 {
-    FILE *f = fopen(path, "rb");
+    FILE *f = open_file(path, "rb", 0);
     char *buf = 0;
     long n;
     int err;
@@ -858,7 +886,7 @@ static int write_profiles(const char *path, const couette_dsmc_config *c, const 
     if (!g || !m) { free(g); free(m); say(log, "out of memory for the profiles"); return 0; }
     couette_dsmc_profile_replicas(c, blocks, R, 2, -1, group, g);
     if (c->N1) couette_dsmc_profile_replicas(c, blocks, R, 1, -1, group, m);
-    f = fopen(path, "w");
+    f = open_file(path, "w", 0);
     if (!f) { say(log, "cannot write '%s': %s", path, strerror(errno)); free(g); free(m); return 0; }
     /* s(y) = int_0^y nu2 dy', nu2 = (n2/n2-bar) sqrt(T2/T_w) in units of 1/tau-bar */
     for (i = 0; i < nc; ++i) {
@@ -911,7 +939,7 @@ static int write_snapshot(const char *path, const couette_dsmc *sim, int group, 
             q[4] += p.vx[j] * p.vx[j] + p.vy[j] * p.vy[j] + (c->d == 3 ? p.vz[j] * p.vz[j] : 0.0);
         }
     }
-    f = fopen(path, "w");
+    f = open_file(path, "w", 0);
     if (!f) { say(log, "cannot write '%s': %s", path, strerror(errno)); free(m); return 0; }
     fprintf(f, "# t = %.6g\n", couette_dsmc_time(sim));
     fprintf(f, "y\tn_2\tux_2\tuy_2\tT_2\tp_2%s\n", c->N1 ? "\tn_1\tux_1\tuy_1\tT_1\tp_1" : "");
@@ -1997,7 +2025,7 @@ static void run_point(const sweep *sw, int k, int rank, result *r)
     if (!tsv || !ck || !lg) { snprintf(r->text, sizeof r->text, "out of memory"); goto out; }
     if (file_nonempty(tsv)) { r->status = 3; goto out; }
     if (stop_requested()) { r->status = 130; goto out; }
-    if (!(log = fopen(lg, "a"))) { snprintf(r->text, sizeof r->text, "cannot open '%s': %s", lg, strerror(errno)); goto out; }
+    if (!(log = open_file(lg, "a", 0))) { snprintf(r->text, sizeof r->text, "cannot open '%s': %s", lg, strerror(errno)); goto out; }
     if (!(out = open_memstream(&text, &size))) { snprintf(r->text, sizeof r->text, "out of memory"); goto out; }
     o.ckpt = ck;
     o.resume = file_exists(ck) ? ck : 0;

@@ -234,6 +234,42 @@ printf -- '%s --name q --replicas 2\n' "$SMALL" >"$T/own/q.ckpt.1"
 $SIM --sweep "$T/own/q.ckpt.1" --out "$T/own" >"$T/out" 2>"$T/err"; rc=$?
 check "[ $rc -eq 2 ] && grep -q \"is also point q's ckpt file\" '$T/err'" "a points file that is a replica's checkpoint: exit $rc, $(cat "$T/err")"
 
+# ---- FIFOs: never a wait deaf to signals (fopen of a FIFO without its other end had
+# waited for ever, SIGINT and SIGTERM only setting the stop flag; each case is under
+# timeout, whose SIGKILL after 10 s fails it) ----
+if mkfifo "$T/fifo" 2>/dev/null; then
+    timeout -k 10 20 $SIM --resume "$T/fifo" >"$T/out" 2>"$T/err"; rc=$?
+    check "[ $rc -eq 1 ] && grep -q \"cannot read '$T/fifo': not a regular file\" '$T/err'" "--resume a FIFO: exit $rc, $(cat "$T/err")"
+    timeout -k 10 20 $SIM --sweep "$T/fifo" --out "$T/fifo_out" >"$T/out" 2>"$T/err"; rc=$?
+    check "[ $rc -eq 2 ] && grep -q 'not a regular file' '$T/err'" "--sweep a FIFO: exit $rc, $(cat "$T/err")"
+    # an output FIFO waits for its reader; SIGINT while it waits ends the program
+    timeout -k 10 --preserve-status -s INT 2 $SIM $SMALL --profiles "$T/fifo" >"$T/out" 2>"$T/err"; rc=$?
+    check "[ $rc -eq 1 ] && grep -q \"cannot write '$T/fifo': Interrupted system call\" '$T/err' && grep -q '^eta	' '$T/out'" \
+          "--profiles a FIFO nobody reads, SIGINT: exit $rc, $(cat "$T/err")"
+    timeout -k 10 --preserve-status -s TERM 2 $SIM $SMALL --snapshot 0.4:"$T/fifo" >"$T/out" 2>"$T/err"; rc=$?
+    check "[ $rc -ne 0 ] && [ $rc -lt 124 ] && grep -q \"cannot write '$T/fifo': Interrupted system call\" '$T/err'" \
+          "--snapshot to a FIFO nobody reads, SIGTERM: exit $rc, $(cat "$T/err")"
+    # and writes to its reader when one comes
+    (sleep 1; cat "$T/fifo" >"$T/fifo.read") &
+    timeout -k 10 30 $SIM $SMALL --profiles "$T/fifo" >"$T/out" 2>"$T/err"; rc=$?
+    wait
+    check "[ $rc -eq 0 ] && [ \$(grep -c . '$T/fifo.read') -gt 10 ] && head -n 1 '$T/fifo.read' | grep -q '^y	s	n_2'" \
+          "--profiles a FIFO with a late reader: exit $rc, $(head -c 60 "$T/fifo.read" 2>/dev/null) $(cat "$T/err")"
+    # a checkpoint's FILE.tmp left as a FIFO, or as a link to another file: replaced by a
+    # new file (the FIFO had stopped the run at its first checkpoint, for ever; through
+    # the link the checkpoint had overwritten the link's target)
+    mkfifo "$T/c1.tmp"
+    timeout -k 10 60 $SIM $SMALL --checkpoint "$T/c1" >"$T/out" 2>"$T/err"; rc=$?
+    check "[ $rc -eq 0 ] && [ -f '$T/c1' ] && [ ! -p '$T/c1' ] && [ ! -e '$T/c1.tmp' ]" "a FIFO at the checkpoint's .tmp: exit $rc, $(cat "$T/err")"
+    printf 'keep me\n' >"$T/victim"
+    ln -s "$T/victim" "$T/c2.tmp"
+    timeout -k 10 60 $SIM $SMALL --checkpoint "$T/c2" >"$T/out" 2>"$T/err"; rc=$?
+    check "[ $rc -eq 0 ] && [ \"\$(cat '$T/victim')\" = 'keep me' ] && [ -f '$T/c2' ] && [ ! -L '$T/c2' ]" \
+          "a link at the checkpoint's .tmp: exit $rc, the link's target '$(head -c 20 "$T/victim")' $(cat "$T/err")"
+else
+    bad "mkfifo failed here: the FIFO cases cannot be checked"
+fi
+
 # ---- on a terminal: the progress bar, one line redrawn (script gives a terminal) ----
 if command -v script >/dev/null 2>&1; then
     script -qec "$SIM --N2 20000 --N1 20000 --t-transient 0.5 --t-average 10 --batches 2 >/dev/null" "$T/tty.log" >/dev/null 2>&1; rc=$?
