@@ -168,8 +168,12 @@ static void fuzz_manifest(const uint8_t *data, size_t size)
     put64(m + MANIFEST_SIZE - 8, fnv1a(m, MANIFEST_SIZE - 8));    /* a checksum is no key */
     msg[0] = 0;
     if (manifest_decode(m, size, 1, &c, &R, msg, sizeof msg) == 0) {
+        long t = -1, b = -1, n = -1;
         FUZZ_CHECK(R >= 1 && R <= MAX_REPLICAS);
         FUZZ_CHECK(couette_dsmc_config_check(&c, msg, sizeof msg) == COUETTE_DSMC_OK);
+        /* its step counts add up, without overflow (UBSan), at any accepted times and dt */
+        FUZZ_CHECK(couette_dsmc_config_steps(&c, &t, &b, &n) == COUETTE_DSMC_OK && t >= 0 && b >= 0 &&
+                   n == t + b * c.batches);
     } else {
         FUZZ_CHECK(msg[0] != 0 && printable(msg));
     }

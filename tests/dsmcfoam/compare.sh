@@ -34,7 +34,7 @@
 #
 # Throughput = particles x steps / seconds. dsmcFoam: from the ExecutionTime lines
 # of its log (CPU seconds), steps SKIP+1 .. SKIP+STEPS. couette-sim: wall time of a
-# run of T_OURS + T_OURS tau-bar minus that of a run of 0.03 + 0.03 (start-up and
+# run of T_OURS + T_OURS tau-bar minus that of a run of 0.06 + 0.06 (start-up and
 # final measurement), over the difference of the step counts. couette-sim runs the
 # gas alone (--N1 0), as dsmcFoam does.
 # The gas heats from rest (collisions per particle and tau-bar 0.75 -> 1.6 over the
@@ -132,16 +132,17 @@ run_ours() {   # alpha t  -> wall seconds
     t0=$(now)
     taskset -c "$CPU" "$sim" --quiet --model boltzmann --alpha22 "$1" --alpha12 "$1" --mu 2 \
         --L 7.14 --layers "$LAYERS" --U 10 --N2 "$N" --N1 0 --dt 0.003 \
-        --t-transient "$2" --t-average "$2" --batches 2 > /dev/null 2>&1 ||
-        { echo "compare.sh: couette-sim failed" >&2; exit 1; }
+        --t-transient "$2" --t-average "$2" --batches 2 > /dev/null 2>"$work/ours.err" ||
+        { echo "compare.sh: couette-sim failed: $(cat "$work/ours.err")" >&2; exit 1; }
     t1=$(now)
     awk -v a="$t0" -v b="$t1" 'BEGIN { printf "%.6f", b - a }'
 }
 for alpha in $ALPHAS; do
     tl=$(run_ours "$alpha" "$T_OURS")
-    ts=$(run_ours "$alpha" 0.03)
+    ts=$(run_ours "$alpha" 0.06)   # (10 steps a batch: 0.03 gave 5, fewer than a sample's 10, which
+                                   # couette-sim refuses since 2026-12-20, and this script failed)
     awk -v N="$N" -v T="$T_OURS" -v tl="$tl" -v ts="$ts" -v al="$alpha" -v foam="$foam" 'BEGIN {
-        sl = int(2 * T / 0.003 + 0.5); ss = int(2 * 0.03 / 0.003 + 0.5)
+        sl = int(2 * T / 0.003 + 0.5); ss = int(2 * 0.06 / 0.003 + 0.5)
         r = N * (sl - ss) / (tl - ts)
         printf "couette-sim alpha = %s: %d steps %.3f s, %d steps %.3f s: %.4g particle-steps/s, %.3g times dsmcFoam\n", al, sl, tl, ss, ts, r, r / foam
     }'

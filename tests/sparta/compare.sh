@@ -153,8 +153,8 @@ run_cli() {    # steps of the transient -> wall seconds
     t0=$(now)
     taskset -c "$CPU" "$sim" --quiet --model boltzmann --alpha22 1 --alpha12 1 --N1 0 --L 30.09 \
         --U 0.593 --layers 200 --dt 0.045 --N2 "$N" --t-transient "$(awk -v s="$1" 'BEGIN { printf "%.6f", s * 0.045 }')" \
-        --t-average 0.9 --batches 2 --sample-every 10 > /dev/null 2>&1 ||
-        { echo "compare.sh: couette-sim failed" >&2; exit 1; }
+        --t-average 0.9 --batches 2 --sample-every 10 > /dev/null 2>"$work/cli.err" ||
+        { echo "compare.sh: couette-sim failed: $(cat "$work/cli.err")" >&2; exit 1; }
     t1=$(now)
     awk -v a="$t0" -v b="$t1" 'BEGIN { printf "%.6f", b - a }'
 }
