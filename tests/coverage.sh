@@ -11,7 +11,10 @@
 # On 2026-12-20: couette.h 651 of 653 lines, couette_dsmc.h 1487 of 1490 (later:
 # 654 of 654, 1486 of 1489; simulate.c 1099 of 1154, coefficients.c 109 of 109; with
 # test_cli_faults.sh and test_manifest.c, simulate.c 1180 of 1199; 2026-12-21: 1242 of
-# 1261, the same lines unrun). Never run:
+# 1261, the same lines unrun; 2026-12-24: couette.h 654 of 654, couette_dsmc.h 1511 of
+# 1515, simulate.c 1327 of 1346, coefficients.c 127 of 127, where read_file's refusal
+# of what is not a regular file was unrun and led to the FIFO cases of
+# test_cli_faults.sh). Never run:
 # the impurity solver's re-evaluation at its root (run by the full test_solver, not its
 # quick size), the Boltzmann mode's "too many particles" refusal (unreachable within the
 # other limits: N <= 2e9 and M <= 1e7 keep the lists' indices below 2^31), the scalar
