@@ -2195,7 +2195,10 @@ static void couette_dsmc__collide(couette_dsmc *s)
 
 /* the steps of a checked configuration before the averaging, and in each batch
    (config_check keeps both, and the total, within a long) */
-static long couette_dsmc__steps_transient(const couette_dsmc_config *c) { return (long)(c->t_transient / c->dt + 0.5); }
+static long couette_dsmc__steps_transient(const couette_dsmc_config *c)
+{
+    return (long)(c->t_transient / c->dt + 0.5);
+}
 static long couette_dsmc__steps_batch(const couette_dsmc_config *c)
 {
     return (long)(c->t_average / c->dt / c->batches + 0.5);

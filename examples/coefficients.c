@@ -137,9 +137,9 @@ static int coefficients_main(int argc, char **argv)
         double x;
         if (!strcmp(o, "--help") || !strcmp(o, "-h")) { usage(stdout); return 0; }
         if (!strcmp(o, "--version")) { printf("couette %s\n", COUETTE_VERSION_STRING); return 0; }
-        if (!strcmp(o, "--gas") || !strcmp(o, "--info") || !strcmp(o, "--alpha22") || !strcmp(o, "--alpha12") ||
-            !strcmp(o, "--mu") || !strcmp(o, "--omega"))
-            if (!not_thresholds) not_thresholds = o;
+        if (!not_thresholds && (!strcmp(o, "--gas") || !strcmp(o, "--info") || !strcmp(o, "--alpha22") ||
+                                !strcmp(o, "--alpha12") || !strcmp(o, "--mu") || !strcmp(o, "--omega")))
+            not_thresholds = o;
         if (!strcmp(o, "--gas")) { gas_only = 1; continue; }
         if (!strcmp(o, "--info")) { info = 1; continue; }
         if (!v) { fprintf(stderr, "coefficients: %s needs a value (see --help)\n", o); return 2; }
