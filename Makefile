@@ -84,10 +84,8 @@ $(B)/test_c99_m32: tests/test_couette.c $(HDR) $(TESTHDR) | $(B)
 	$(CC) $(CFLAGS) $(M32) -std=c99 $(WARN) -o $@ $< $(LDLIBS)
 $(B)/test_solver_m32: tests/test_solver.c tests/solver_data.h tests/check.h $(HDR) | $(B)
 	$(CC) $(CFLAGS) $(M32) -std=c99 $(WARN) -o $@ $< $(LDLIBS)
-$(B)/test_dsmc_m32: tests/test_dsmc.c tests/check.h $(HDR) $(DHDR) | $(B)
-	$(CC) $(CFLAGS) $(M32) -std=c99 $(WARN) -o $@ $< $(LDLIBS)
-# make test's: the same under ASan and UBSan, where a long and a size_t of 32 bits can
-# overflow (it had been run so by hand only)
+# test_dsmc 32-bit under ASan and UBSan, where a long and a size_t of 32 bits can
+# overflow (a plain 32-bit build ran until 2026-12-24, the sanitized one by hand only)
 $(B)/test_dsmc_m32_sanitize: tests/test_dsmc.c tests/check.h $(HDR) $(DHDR) | $(B)
 	$(CC) $(SAN) $(SANFP) -O2 $(M32) -std=c99 $(WARN) -o $@ $< $(LDLIBS)
 $(B)/test_manifest_m32: tests/test_manifest.c tests/check.h examples/simulate.c $(HDR) $(DHDR) | $(B)

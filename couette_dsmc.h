@@ -2193,25 +2193,24 @@ static void couette_dsmc__collide(couette_dsmc *s)
     else couette_dsmc__collide_plain(s);
 }
 
-/* the steps of a checked configuration before the averaging, and in each batch
-   (config_check keeps both, and the total, within a long) */
-static long couette_dsmc__steps_transient(const couette_dsmc_config *c)
+/* the steps of a checked configuration: before the averaging, in each batch, in all
+   (config_check keeps them within a long) */
+static void couette_dsmc__steps(const couette_dsmc_config *c, long *transient, long *per_batch, long *total)
 {
-    return (long)(c->t_transient / c->dt + 0.5);
-}
-static long couette_dsmc__steps_batch(const couette_dsmc_config *c)
-{
-    return (long)(c->t_average / c->dt / c->batches + 0.5);
+    *transient = (long)(c->t_transient / c->dt + 0.5);
+    *per_batch = (long)(c->t_average / c->dt / c->batches + 0.5);
+    *total = *transient + *per_batch * c->batches;
 }
 
 COUETTE_DSMC_DEF int couette_dsmc_config_steps(const couette_dsmc_config *c, long *transient, long *per_batch,
                                                long *total)
 {
+    long t = 0, b = 0, n = 0;
     const int ok = c && couette_dsmc_config_check(c, 0, 0) == COUETTE_DSMC_OK;
-    const long t = ok ? couette_dsmc__steps_transient(c) : 0, b = ok ? couette_dsmc__steps_batch(c) : 0;
+    if (ok) couette_dsmc__steps(c, &t, &b, &n);
     if (transient) *transient = t;
     if (per_batch) *per_batch = b;
-    if (total) *total = ok ? t + b * c->batches : 0;
+    if (total) *total = n;
     return ok ? COUETTE_DSMC_OK : COUETTE_DSMC_EINVAL;
 }
 
@@ -2220,9 +2219,7 @@ static void couette_dsmc__derived(const couette_dsmc_config *c, couette_dsmc *s)
 {
     s->dy = c->L / c->layers;
     s->m[1] = c->mu; s->m[2] = 1.0;
-    s->steps_transient = couette_dsmc__steps_transient(c);
-    s->steps_batch = couette_dsmc__steps_batch(c);
-    s->steps_total = s->steps_transient + s->steps_batch * c->batches;
+    couette_dsmc__steps(c, &s->steps_transient, &s->steps_batch, &s->steps_total);
 }
 
 /* The build's ABI, as an image records it in the high 32 bits of its version word (0
@@ -2825,7 +2822,8 @@ static int couette_dsmc__bulk_values(const couette_dsmc__src *s, double frac, do
 /* samples a run takes in batch b (couette_dsmc_advance's rule) */
 static double couette_dsmc__due(const couette_dsmc_config *c, int b)
 {
-    long sb = couette_dsmc__steps_batch(c);
+    long t, sb, n;
+    couette_dsmc__steps(c, &t, &sb, &n);
     return (double)(((long)(b + 1) * sb) / c->sample_every - ((long)b * sb) / c->sample_every);
 }
 
